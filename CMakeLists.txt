@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.21)
+
+# The version is written once, in version.hpp.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/include/allanins/version.hpp" _allanins_version_line
+     REGEX "^#define ALLANINS_VERSION_STRING \"[^\"]+\"")
+string(REGEX REPLACE ".*\"([^\"]+)\".*" "\\1" _allanins_version "${_allanins_version_line}")
+
+project(allanins VERSION ${_allanins_version} LANGUAGES CXX
+        DESCRIPTION "Allan deviation, IMU noise coefficients and strapdown INS error propagation")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(ALLANINS_BUILD_TESTS "Build the C++ tests" ${PROJECT_IS_TOP_LEVEL})
+option(ALLANINS_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+option(ALLANINS_BUILD_PYTHON "Build the Python extension module (set by scikit-build-core)" OFF)
+option(ALLANINS_WITH_FFTW "Build allanins::spectral (PSD and noise synthesis, needs FFTW3, GPL)" ON)
+option(ALLANINS_NATIVE "Compile the project's own programs for this machine's CPU (-march=native)" OFF)
+option(ALLANINS_OPENMP "Use OpenMP threads in the project's own programs" ON)
+option(ALLANINS_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# ---- header-only core: Allan statistics, noise fit, RK4, SINS error model (Eigen only) ----
+add_library(allanins INTERFACE)
+add_library(allanins::allanins ALIAS allanins)
+target_include_directories(allanins INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(allanins INTERFACE Eigen3::Eigen)
+target_compile_features(allanins INTERFACE cxx_std_17)
+
+# Flags for the programs this project builds itself (tests, benches, Python module); never exported.
+add_library(allanins_build_flags INTERFACE)
+target_compile_options(allanins_build_flags INTERFACE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+if(ALLANINS_NATIVE)
+    target_compile_options(allanins_build_flags INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+endif()
+if(ALLANINS_OPENMP)
+    find_package(OpenMP COMPONENTS CXX)
+    if(OpenMP_CXX_FOUND)
+        target_link_libraries(allanins_build_flags INTERFACE OpenMP::OpenMP_CXX)
+    endif()
+endif()
+
+# ---- compiled spectral part: PSD and noise synthesis (FFTW3) ----
+if(ALLANINS_WITH_FFTW AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/CMakeLists.txt")
+    add_subdirectory(src)
+endif()
+
+if(ALLANINS_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+
+if(ALLANINS_BUILD_BENCH)
+    add_subdirectory(bench)
+endif()
+
+if(ALLANINS_BUILD_PYTHON)
+    add_subdirectory(python)
+endif()
+
+# ---- install and the exported package ----
+if(ALLANINS_INSTALL)
+    install(TARGETS allanins EXPORT allaninsTargets)
+    install(DIRECTORY include/allanins DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(EXPORT allaninsTargets NAMESPACE allanins::
+            DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/allanins)
+    configure_package_config_file(cmake/allaninsConfig.cmake.in
+        ${CMAKE_CURRENT_BINARY_DIR}/allaninsConfig.cmake
+        INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/allanins)
+    write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/allaninsConfigVersion.cmake
+        COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/allaninsConfig.cmake
+                  ${CMAKE_CURRENT_BINARY_DIR}/allaninsConfigVersion.cmake
+            DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/allanins)
+endif()

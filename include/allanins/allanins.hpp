@@ -1,0 +1,9 @@
+#pragma once
+/// @file
+/// @brief Umbrella header of the header-only core (Eigen only). The compiled spectral part has its own
+/// header, allanins/spectral.hpp, and target, allanins::spectral.
+
+#include "allanins/allan.hpp"
+#include "allanins/errors.hpp"
+#include "allanins/tau_grid.hpp"
+#include "allanins/version.hpp"

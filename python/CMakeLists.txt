@@ -1,0 +1,31 @@
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+if(NOT pybind11_DIR AND NOT SKBUILD)
+    # pybind11 installed from PyPI tells where its CMake package is.
+    execute_process(COMMAND "${Python_EXECUTABLE}" -m pybind11 --cmakedir
+                    OUTPUT_VARIABLE _pybind11_dir OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+    if(_rc EQUAL 0)
+        set(pybind11_DIR "${_pybind11_dir}")
+    endif()
+endif()
+find_package(pybind11 CONFIG REQUIRED)
+
+# One bind_<concept>.cpp per concept, all called from module.cpp.
+file(GLOB _allanins_bind_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+pybind11_add_module(_core ${_allanins_bind_sources})
+target_link_libraries(_core PRIVATE allanins::allanins allanins_build_flags)
+if(TARGET allanins::spectral)
+    target_link_libraries(_core PRIVATE allanins::spectral)
+    target_compile_definitions(_core PRIVATE ALLANINS_HAVE_SPECTRAL=1)
+endif()
+target_compile_definitions(_core PRIVATE ALLANINS_VERSION_INFO=${PROJECT_VERSION})
+install(TARGETS _core LIBRARY DESTINATION allanins)
+
+# Outside a wheel build, lay out an importable package in the build tree for development:
+#   PYTHONPATH=<build>/pypkg python -m pytest tests/python
+if(NOT SKBUILD)
+    add_custom_command(TARGET _core POST_BUILD
+        COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/allanins
+                ${CMAKE_BINARY_DIR}/pypkg/allanins
+        COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:_core> ${CMAKE_BINARY_DIR}/pypkg/allanins/
+        VERBATIM)
+endif()

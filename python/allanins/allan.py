@@ -1,0 +1,184 @@
+"""Allan-family deviations of rate, increment or phase records (NIST SP 1065, section 5.2).
+
+The call shape follows allantools, so that switching is a change of import::
+
+    r = allanins.oadev(gyro_deg_per_s, rate=100.0, data_type="rate", taus="octave")
+    r.taus, r.dev, r.n            # or, as with allantools: taus, dev, err, n = r
+
+Data are a 1-D array (one channel) or an N x C array (one column per channel: for example three gyros
+and three accelerometers). A C-contiguous float64 or float32 array is read in place, without a copy;
+any other array (Fortran order, strided, integer) is converted first and gives the same answer.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from numbers import Integral, Real
+from typing import Iterator, Optional, Union
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["AllanResult", "oadev", "adev", "mdev", "tdev", "hdev", "ohdev", "deviation"]
+
+_DATA_TYPES = {"rate": "rate", "freq": "rate", "frequency": "rate", "increment": "increment", "phase": "phase"}
+_GRIDS = ("octave", "decade", "all")
+
+
+@dataclass
+class AllanResult:
+    """One statistic over a tau grid.
+
+    Attributes
+    ----------
+    statistic : str
+        ``"oadev"``, ``"adev"``, ``"mdev"``, ``"tdev"``, ``"hdev"`` or ``"ohdev"``.
+    taus : ndarray, shape (M,)
+        Averaging times, s (whole multiples m of the sample period).
+    dev : ndarray, shape (M,) or (M, C)
+        Deviation in the units of the rate input (deg/s in, deg/s out); ``tdev`` is in the units of the
+        integrated input (deg, m/s). Shape (M,) for a 1-D input, (M, C) for an N x C input.
+    n : ndarray of int64, same shape as ``dev``
+        Number of terms of each point (Stable32's ``#`` column, allantools' ``n``).
+    m : ndarray of int64, shape (M,)
+        Averaging factors, tau = m / rate.
+    rate : float
+        Sample rate, Hz.
+    data_type : str
+        ``"rate"``, ``"increment"`` or ``"phase"``.
+    n_phase : int
+        Phase points per channel (samples + 1 for rate or increment input).
+    edf, dev_lo, dev_hi, alpha : ndarray or None
+        Confidence intervals: equivalent degrees of freedom, lower and upper bounds of ``dev`` and the
+        power-law noise type identified at each tau. None until computed.
+    confidence : float or None
+        Confidence level of ``dev_lo`` / ``dev_hi``.
+    """
+
+    statistic: str
+    taus: np.ndarray
+    dev: np.ndarray
+    n: np.ndarray
+    m: np.ndarray
+    rate: float
+    data_type: str
+    n_phase: int
+    edf: Optional[np.ndarray] = None
+    dev_lo: Optional[np.ndarray] = None
+    dev_hi: Optional[np.ndarray] = None
+    alpha: Optional[np.ndarray] = None
+    confidence: Optional[float] = None
+    extra: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def err(self) -> np.ndarray:
+        """The simple error estimate ``dev / sqrt(n)`` that allantools returns (not a confidence interval)."""
+        return self.dev / np.sqrt(self.n)
+
+    def __iter__(self) -> Iterator[np.ndarray]:
+        """Unpack as allantools' tuple: ``taus, dev, err, n = result``."""
+        return iter((self.taus, self.dev, self.err, self.n))
+
+
+def _as_data(data) -> tuple[np.ndarray, bool]:
+    """C-ordered 2-D float array (a view when possible) and whether the input was 1-D."""
+    if isinstance(data, (str, bytes)) or data is None:
+        raise TypeError(f"data must be a numeric array, got {type(data).__name__}")
+    arr = np.asarray(data)
+    if arr.dtype == object or arr.dtype.kind not in "biuf":
+        raise TypeError(f"data must be a real numeric array, got dtype {arr.dtype}")
+    if arr.dtype.kind == "b":
+        raise TypeError("data must be a real numeric array, got booleans")
+    if arr.ndim not in (1, 2):
+        raise ValueError(f"data must be 1-D (one channel) or 2-D N x C (one column per channel), got shape {arr.shape}")
+    one_d = arr.ndim == 1
+    if one_d:
+        arr = arr.reshape(-1, 1)
+    if arr.shape[1] == 0:
+        raise ValueError(f"data have no channel (shape {arr.shape})")
+    if arr.dtype not in (np.float64, np.float32):
+        arr = arr.astype(np.float64)
+    if not arr.flags.c_contiguous:
+        arr = np.ascontiguousarray(arr)
+    return arr, one_d
+
+
+def _grid_args(taus) -> tuple[str, int, list]:
+    if isinstance(taus, str):
+        if taus not in _GRIDS:
+            raise ValueError(f"taus must be 'octave', 'decade', 'all', points per decade or an array of tau (s), got {taus!r}")
+        return taus, 0, []
+    if isinstance(taus, bool):
+        raise TypeError("taus must be 'octave', 'decade', 'all', an int (points per decade) or an array of tau (s)")
+    if isinstance(taus, Integral):
+        if taus < 1:
+            raise ValueError(f"points per decade must be >= 1, got {taus}")
+        return "per_decade", int(taus), []
+    t = np.asarray(taus, dtype=float).ravel()
+    return "list", 0, t.tolist()
+
+
+def deviation(statistic: str, data, rate: float = 1.0, data_type: str = "rate",
+              taus: Union[str, int, np.ndarray] = "octave") -> AllanResult:
+    """Evaluate one statistic; see :func:`oadev` for the parameters."""
+    if not isinstance(rate, Real) or isinstance(rate, bool):
+        raise TypeError(f"rate must be a number (Hz), got {type(rate).__name__}")
+    if data_type not in _DATA_TYPES:
+        raise ValueError(f"data_type must be 'rate', 'increment' or 'phase', got {data_type!r}")
+    arr, one_d = _as_data(data)
+    grid, points, tau_list = _grid_args(taus)
+    t, m, dev, n, _tau0, n_phase = _core.deviation(statistic, arr, float(rate), _DATA_TYPES[data_type], grid,
+                                                   points, tau_list)
+    m = np.asarray(m, dtype=np.int64)
+    if one_d:
+        dev, n = dev[:, 0], n[:, 0]
+    return AllanResult(statistic=statistic, taus=t, dev=dev, n=n, m=m, rate=float(rate),
+                       data_type=_DATA_TYPES[data_type], n_phase=int(n_phase))
+
+
+_PARAMS = """
+    Parameters
+    ----------
+    data : array_like, shape (N,) or (N, C)
+        Samples, one column per channel. Rates (deg/s, rad/s, m/s^2, fractional frequency), increments
+        per tick (angle in deg or rad, velocity in m/s), or phase (integrated angle, velocity, time).
+    rate : float
+        Sample rate, Hz (tau0 = 1 / rate s). Must be positive and finite.
+    data_type : {"rate", "increment", "phase"}
+        What the samples are; ``"freq"`` is accepted as allantools' name for ``"rate"``.
+    taus : {"octave", "decade", "all"} or int or array_like
+        Tau grid: octave m = 1, 2, 4, ... (default); decade m = 1, 2, 4, 10, 20, 40, ...; all m; an int P
+        for P log-spaced points per decade; or an array of tau in seconds, each rounded to the nearest
+        whole m = tau * rate (duplicates removed; a tau outside the record's range is an error).
+
+    Returns
+    -------
+    AllanResult
+        ``.taus`` (s), ``.dev`` (units of the rate input{unit_note}), ``.n`` (terms per point).
+
+    Raises
+    ------
+    ValueError
+        Non-finite samples (the first one is named), too few samples, rate <= 0, an empty or out-of-range
+        tau list, data of the wrong rank.
+    TypeError
+        Data that are not real numbers.
+"""
+
+
+def _make(stat: str, title: str, ref: str, unit_note: str = ""):
+    def f(data, rate: float = 1.0, data_type: str = "rate", taus="octave") -> AllanResult:
+        return deviation(stat, data, rate=rate, data_type=data_type, taus=taus)
+
+    f.__name__ = f.__qualname__ = stat
+    f.__doc__ = f"{title} ({ref}).\n" + _PARAMS.replace("{unit_note}", unit_note)
+    return f
+
+
+oadev = _make("oadev", "Overlapping Allan deviation", "NIST SP 1065 eq. 11")
+adev = _make("adev", "Non-overlapping Allan deviation", "NIST SP 1065 eq. 7")
+mdev = _make("mdev", "Modified Allan deviation", "NIST SP 1065 eq. 14")
+tdev = _make("tdev", "Time deviation, tau / sqrt(3) * mdev", "NIST SP 1065 eq. 15",
+             "; tdev: units of the integrated input, e.g. deg or m/s")
+hdev = _make("hdev", "Non-overlapping Hadamard deviation", "NIST SP 1065 eq. 17")
+ohdev = _make("ohdev", "Overlapping Hadamard deviation", "NIST SP 1065 eq. 18")

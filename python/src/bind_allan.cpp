@@ -1,0 +1,69 @@
+// Bindings of the Allan-family statistics (allan.hpp). The Python layer (allanins/allan.py) normalises
+// the arguments; this layer takes a C-ordered N x C float64 or float32 array without copying it.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "allanins/allan.hpp"
+#include "bind_common.hpp"
+
+namespace py = pybind11;
+
+namespace allanins::python {
+namespace {
+
+Statistic parse_statistic(const std::string& s) {
+    for (Statistic st : {Statistic::adev, Statistic::oadev, Statistic::mdev, Statistic::tdev, Statistic::hdev,
+                         Statistic::ohdev})
+        if (s == name(st)) return st;
+    detail::throw_invalid("unknown statistic '", s, "'");
+}
+
+DataType parse_data_type(const std::string& s) {
+    if (s == "rate") return DataType::rate;
+    if (s == "increment") return DataType::increment;
+    if (s == "phase") return DataType::phase;
+    detail::throw_invalid("data_type must be 'rate', 'increment' or 'phase', got '", s, "'");
+}
+
+TauSpec parse_grid(const std::string& kind, int points, const std::vector<double>& taus) {
+    if (kind == "octave") return TauSpec::octave();
+    if (kind == "decade") return TauSpec::decade();
+    if (kind == "all") return TauSpec::all();
+    if (kind == "per_decade") return TauSpec::per_decade(points);
+    if (kind == "list") return TauSpec::list(taus);
+    detail::throw_invalid("taus must be 'octave', 'decade', 'all', a number of points per decade or an array of tau,"
+                          " got '", kind, "'");
+}
+
+template <typename Scalar>
+py::tuple run(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate,
+              const std::string& data_type, const std::string& grid, int points, const std::vector<double>& taus) {
+    AllanResult r;
+    {
+        py::gil_scoped_release release;
+        r = deviation(parse_statistic(stat), data, rate, parse_data_type(data_type), parse_grid(grid, points, taus));
+    }
+    return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase);
+}
+
+}  // namespace
+
+void bind_allan(py::module_& m) {
+    const char* doc =
+        "deviation(statistic, data, rate, data_type, grid, points, taus) -> (taus, m, dev, n, tau0, n_phase)\n\n"
+        "Low-level entry point; use allanins.oadev() and friends. data is a C-ordered N x C array.";
+    m.def("deviation", &run<double>, py::arg("statistic"), py::arg("data").noconvert(), py::arg("rate"),
+          py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), doc);
+    m.def("deviation", &run<float>, py::arg("statistic"), py::arg("data").noconvert(), py::arg("rate"),
+          py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), doc);
+    m.def(
+        "max_averaging_factor",
+        [](const std::string& stat, std::int64_t n_phase) { return max_averaging_factor(parse_statistic(stat), n_phase); },
+        py::arg("statistic"), py::arg("n_phase"), "Largest m with at least one term for n_phase phase points.");
+}
+
+}  // namespace allanins::python

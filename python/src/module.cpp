@@ -1,0 +1,15 @@
+// The allanins._core extension module: one bind_<concept>() per concept.
+#include <pybind11/pybind11.h>
+
+#include "allanins/errors.hpp"
+#include "allanins/version.hpp"
+#include "bind_common.hpp"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "Compiled core of allanins (use the allanins package, not this module).";
+    m.attr("__version__") = ALLANINS_VERSION_STRING;
+    py::register_exception<allanins::invalid_argument>(m, "InvalidArgument", PyExc_ValueError);
+    allanins::python::bind_allan(m);
+}

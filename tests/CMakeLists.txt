@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every tests/cpp/test_<concept>.cpp is its own test program.
+file(GLOB _allanins_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp")
+foreach(_src IN LISTS _allanins_test_sources)
+    get_filename_component(_name "${_src}" NAME_WE)
+    add_executable(${_name} "${_src}")
+    target_link_libraries(${_name} PRIVATE allanins::allanins allanins_build_flags GTest::gtest_main)
+    # Tests of the compiled spectral part name themselves test_spectral_*.cpp / test_synth*.cpp.
+    if(_name MATCHES "^test_(spectral|synth|psd)" )
+        if(TARGET allanins::spectral)
+            target_link_libraries(${_name} PRIVATE allanins::spectral)
+        else()
+            set_target_properties(${_name} PROPERTIES EXCLUDE_FROM_ALL ON)
+            continue()
+        endif()
+    endif()
+    gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+add_subdirectory(consumer)

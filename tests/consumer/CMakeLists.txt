@@ -1,0 +1,21 @@
+# Prove that a consumer can use allanins, from an install prefix and through add_subdirectory.
+set(_work "${CMAKE_CURRENT_BINARY_DIR}/work")
+add_test(NAME consumer.find_package
+    COMMAND ${CMAKE_COMMAND}
+        -DMODE=find_package
+        -DALLANINS_BINARY_DIR=${PROJECT_BINARY_DIR}
+        -DALLANINS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+        -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
+        -DWORK_DIR=${_work}/find_package
+        -DGENERATOR=${CMAKE_GENERATOR}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+add_test(NAME consumer.add_subdirectory
+    COMMAND ${CMAKE_COMMAND}
+        -DMODE=add_subdirectory
+        -DALLANINS_BINARY_DIR=${PROJECT_BINARY_DIR}
+        -DALLANINS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+        -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/add_subdirectory
+        -DWORK_DIR=${_work}/add_subdirectory
+        -DGENERATOR=${CMAKE_GENERATOR}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(consumer.find_package consumer.add_subdirectory PROPERTIES TIMEOUT 600)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.21)
+project(allanins_consumer_add_subdirectory LANGUAGES CXX)
+add_subdirectory(${ALLANINS_SOURCE_DIR} allanins EXCLUDE_FROM_ALL)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE allanins::allanins)

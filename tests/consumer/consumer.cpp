@@ -1,0 +1,16 @@
+// A tiny program that uses allanins as a consumer would: the NBS 10-point set's overlapping Allan
+// deviation at tau = 1 s and 2 s against the published values (NIST SP 1065).
+#include <allanins/allanins.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+int main() {
+    Eigen::VectorXd y(9);
+    y << 892, 809, 823, 798, 671, 644, 883, 903, 677;
+    const auto r = allanins::oadev(y, 1.0, allanins::DataType::rate, allanins::TauSpec::list({1.0, 2.0}));
+    std::printf("allanins %s: oadev(1 s) = %.7g, oadev(2 s) = %.7g\n", ALLANINS_VERSION_STRING, r.dev(0, 0),
+                r.dev(1, 0));
+    const bool ok = std::abs(r.dev(0, 0) - 91.22945) < 5e-5 && std::abs(r.dev(1, 0) - 85.95287) < 5e-5;
+    return ok ? 0 : 1;
+}

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.21)
+project(allanins_consumer_find_package LANGUAGES CXX)
+find_package(allanins CONFIG REQUIRED)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE allanins::allanins)

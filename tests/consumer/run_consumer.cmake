@@ -1,0 +1,23 @@
+# Configure, build and run a tiny consumer project; any failure fails the test.
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+
+function(run)
+    execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0)
+        message(FATAL_ERROR "command failed (${rc}): ${ARGV}\n${out}\n${err}")
+    endif()
+    message(STATUS "${out}")
+endfunction()
+
+if(MODE STREQUAL "find_package")
+    set(prefix "${WORK_DIR}/prefix")
+    run(${CMAKE_COMMAND} --install "${ALLANINS_BINARY_DIR}" --prefix "${prefix}")
+    run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${WORK_DIR}/build" -G "${GENERATOR}"
+        "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_BUILD_TYPE=Release)
+else()
+    run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${WORK_DIR}/build" -G "${GENERATOR}"
+        "-DALLANINS_SOURCE_DIR=${ALLANINS_SOURCE_DIR}" -DCMAKE_BUILD_TYPE=Release)
+endif()
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
+run("${WORK_DIR}/build/consumer")

@@ -1,0 +1,346 @@
+// Allan-family statistics against the NBS tables of NIST SP 1065, closed forms and a slow independent
+// implementation written from the frequency-domain definitions.
+#include <gtest/gtest.h>
+
+#include <allanins/allan.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using allanins::DataType;
+using allanins::Statistic;
+using allanins::TauSpec;
+
+// The NBS 1000-point set: n0 = 1234567890, n_{i+1} = 16807 n_i mod 2147483647, y_i = n_i / 2147483647.
+Eigen::VectorXd nbs1000() {
+    Eigen::VectorXd y(1000);
+    std::uint64_t n = 1234567890ULL;
+    for (int i = 0; i < 1000; ++i) {
+        y[i] = static_cast<double>(n) / 2147483647.0;
+        n = (16807ULL * n) % 2147483647ULL;
+    }
+    return y;
+}
+
+Eigen::VectorXd nbs10_frequency() {
+    Eigen::VectorXd y(9);
+    y << 892, 809, 823, 798, 671, 644, 883, 903, 677;
+    return y;
+}
+
+Eigen::VectorXd cumulative_phase(const Eigen::VectorXd& y, double tau0) {
+    Eigen::VectorXd x(y.size() + 1);
+    x[0] = 0.0;
+    for (Eigen::Index i = 0; i < y.size(); ++i) x[i + 1] = x[i] + y[i] * tau0;
+    return x;
+}
+
+// |value - published| within half a unit of the published value's last (7th) significant digit.
+::testing::AssertionResult matches_published(double value, double published, int digits = 7) {
+    const double unit = std::pow(10.0, std::floor(std::log10(std::abs(published))) - (digits - 1));
+    if (std::abs(value - published) <= 0.5 * unit * (1 + 1e-9)) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "computed " << value << " published " << published << " (diff "
+                                         << value - published << ", half unit " << 0.5 * unit << ")";
+}
+
+struct Published {
+    Statistic stat;
+    double tau;
+    double value;
+    int digits = 7;  // significant digits printed in the table
+};
+
+// Published values for the NBS 1000-point set, tau0 = 1 s (NIST SP 1065, its test-suite tables).
+const std::vector<Published> kNbs1000 = {
+    {Statistic::adev, 1, 0.2922319},   {Statistic::adev, 10, 0.09965736},  {Statistic::adev, 100, 0.03897804},
+    {Statistic::oadev, 1, 0.2922319},  {Statistic::oadev, 10, 0.09159953}, {Statistic::oadev, 100, 0.03241343},
+    {Statistic::mdev, 1, 0.2922319},   {Statistic::mdev, 10, 0.06172376},  {Statistic::mdev, 100, 0.02170921},
+    {Statistic::tdev, 1, 0.1687202},   {Statistic::tdev, 10, 0.3563623},   {Statistic::tdev, 100, 1.253382},
+    {Statistic::hdev, 1, 0.2943883},   {Statistic::hdev, 10, 0.1052754},   {Statistic::hdev, 100, 0.0391086, 6},
+    {Statistic::ohdev, 1, 0.2943883},  {Statistic::ohdev, 10, 0.09581083}, {Statistic::ohdev, 100, 0.03237638},
+};
+
+// Published values for the NBS 10-point set, tau0 = 1 s (NIST SP 1065). Entries printed with six
+// significant digits are compared at six.
+const std::vector<Published> kNbs10 = {
+    {Statistic::adev, 1, 91.22945},  {Statistic::adev, 2, 115.8082},  {Statistic::oadev, 1, 91.22945},
+    {Statistic::oadev, 2, 85.95287}, {Statistic::mdev, 1, 91.22945},  {Statistic::mdev, 2, 74.78849},
+    {Statistic::tdev, 1, 52.67135},  {Statistic::tdev, 2, 86.35831},  {Statistic::hdev, 1, 70.80607},
+    {Statistic::hdev, 2, 116.798, 6},   {Statistic::ohdev, 1, 70.80607}, {Statistic::ohdev, 2, 85.61487},
+};
+
+TEST(NbsTables, Nbs1000FromFrequencyAndPhase) {
+    const Eigen::VectorXd y = nbs1000();
+    ASSERT_EQ(static_cast<std::int64_t>(std::llround(y[1] * 2147483647.0)), 395529916);
+    ASSERT_EQ(static_cast<std::int64_t>(std::llround(y[2] * 2147483647.0)), 1209410747);
+    const Eigen::VectorXd x = cumulative_phase(y, 1.0);
+    for (const auto& p : kNbs1000) {
+        const auto grid = TauSpec::list({p.tau});
+        const auto rf = allanins::deviation(p.stat, y, 1.0, DataType::rate, grid);
+        const auto rp = allanins::deviation(p.stat, x, 1.0, DataType::phase, grid);
+        EXPECT_TRUE(matches_published(rf.dev(0, 0), p.value, p.digits)) << allanins::name(p.stat) << " tau " << p.tau;
+        EXPECT_TRUE(matches_published(rp.dev(0, 0), p.value, p.digits)) << allanins::name(p.stat) << " tau " << p.tau;
+    }
+}
+
+TEST(NbsTables, Nbs10FromFrequencyAndPhase) {
+    const Eigen::VectorXd y = nbs10_frequency();
+    const Eigen::VectorXd x = cumulative_phase(y, 1.0);
+    for (const auto& p : kNbs10) {
+        const auto grid = TauSpec::list({p.tau});
+        const auto rf = allanins::deviation(p.stat, y, 1.0, DataType::rate, grid);
+        const auto rp = allanins::deviation(p.stat, x, 1.0, DataType::phase, grid);
+        EXPECT_TRUE(matches_published(rf.dev(0, 0), p.value, p.digits)) << allanins::name(p.stat) << " tau " << p.tau;
+        EXPECT_TRUE(matches_published(rp.dev(0, 0), p.value, p.digits)) << allanins::name(p.stat) << " tau " << p.tau;
+    }
+}
+
+// ---- a slow implementation from the frequency-domain definitions of NIST SP 1065 ----
+double ybar(const Eigen::VectorXd& y, std::int64_t start, std::int64_t m) {
+    double s = 0;
+    for (std::int64_t k = 0; k < m; ++k) s += y[start + k];
+    return s / static_cast<double>(m);
+}
+
+double slow(Statistic st, const Eigen::VectorXd& y, std::int64_t m, double tau0, std::int64_t* terms) {
+    const std::int64_t M = y.size();
+    double s = 0;
+    std::int64_t n = 0;
+    switch (st) {
+        case Statistic::adev:  // eq. 6: adjacent non-overlapping averages
+            for (std::int64_t j = 0; (j + 2) * m <= M; ++j, ++n) {
+                const double d = ybar(y, (j + 1) * m, m) - ybar(y, j * m, m);
+                s += d * d;
+            }
+            *terms = n;
+            return std::sqrt(s / (2.0 * n));
+        case Statistic::oadev:  // eq. 10 in frequency form
+            for (std::int64_t j = 0; j + 2 * m <= M; ++j, ++n) {
+                const double d = ybar(y, j + m, m) - ybar(y, j, m);
+                s += d * d;
+            }
+            *terms = n;
+            return std::sqrt(s / (2.0 * n));
+        case Statistic::mdev:
+        case Statistic::tdev: {  // eq. 13: average of m overlapping differences, then squared
+            for (std::int64_t j = 0; j + 3 * m - 1 <= M; ++j, ++n) {
+                double inner = 0;
+                for (std::int64_t i = j; i < j + m; ++i) inner += ybar(y, i + m, m) - ybar(y, i, m);
+                inner /= static_cast<double>(m);
+                s += inner * inner;
+            }
+            *terms = n;
+            const double mod = std::sqrt(s / (2.0 * n));
+            return st == Statistic::mdev ? mod : static_cast<double>(m) * tau0 / std::sqrt(3.0) * mod;
+        }
+        case Statistic::hdev:  // eq. 16: second difference of three adjacent averages
+            for (std::int64_t j = 0; (j + 3) * m <= M; ++j, ++n) {
+                const double d = ybar(y, (j + 2) * m, m) - 2 * ybar(y, (j + 1) * m, m) + ybar(y, j * m, m);
+                s += d * d;
+            }
+            *terms = n;
+            return std::sqrt(s / (6.0 * n));
+        case Statistic::ohdev:
+            for (std::int64_t j = 0; j + 3 * m <= M; ++j, ++n) {
+                const double d = ybar(y, j + 2 * m, m) - 2 * ybar(y, j + m, m) + ybar(y, j, m);
+                s += d * d;
+            }
+            *terms = n;
+            return std::sqrt(s / (6.0 * n));
+    }
+    return NAN;
+}
+
+class EveryStatistic : public ::testing::TestWithParam<Statistic> {};
+
+TEST_P(EveryStatistic, MatchesSlowDefinitionOnEveryTau) {
+    std::mt19937_64 gen(42);
+    std::normal_distribution<double> g;
+    Eigen::VectorXd y(257);
+    double walk = 0;
+    for (Eigen::Index i = 0; i < y.size(); ++i) {
+        walk += 0.1 * g(gen);
+        y[i] = 3.0 + g(gen) + walk;
+    }
+    const double rate = 4.0;
+    const auto r = allanins::deviation(GetParam(), y, rate, DataType::rate, TauSpec::all());
+    ASSERT_GT(r.m.size(), 50u);
+    for (std::size_t k = 0; k < r.m.size(); ++k) {
+        std::int64_t terms = 0;
+        const double ref = slow(GetParam(), y, r.m[k], 1.0 / rate, &terms);
+        EXPECT_NEAR(r.dev(k, 0), ref, 1e-12 * ref) << "m = " << r.m[k];
+        EXPECT_EQ(r.n(k, 0), terms) << "m = " << r.m[k];
+        EXPECT_DOUBLE_EQ(r.taus[k], r.m[k] / rate);
+    }
+}
+
+TEST_P(EveryStatistic, RateIncrementAndPhaseAgree) {
+    std::mt19937_64 gen(7);
+    std::normal_distribution<double> g;
+    const double rate = 100.0, tau0 = 1.0 / rate;
+    Eigen::MatrixXd y(5000, 2);
+    for (Eigen::Index i = 0; i < y.rows(); ++i) y.row(i) << 0.3 + g(gen), -2.0 + 0.5 * g(gen);
+    const Eigen::MatrixXd inc = y * tau0;
+    Eigen::MatrixXd x(y.rows() + 1, 2);
+    x.row(0).setZero();
+    for (Eigen::Index i = 0; i < y.rows(); ++i) x.row(i + 1) = x.row(i) + inc.row(i);
+    const auto a = allanins::deviation(GetParam(), y, rate, DataType::rate);
+    const auto b = allanins::deviation(GetParam(), inc, rate, DataType::increment);
+    const auto c = allanins::deviation(GetParam(), x, rate, DataType::phase);
+    ASSERT_EQ(a.m, b.m);
+    ASSERT_EQ(a.m, c.m);
+    EXPECT_EQ(a.n, c.n);
+    for (Eigen::Index k = 0; k < a.dev.rows(); ++k)
+        for (Eigen::Index ch = 0; ch < 2; ++ch) {
+            EXPECT_NEAR(b.dev(k, ch), a.dev(k, ch), 1e-10 * a.dev(k, ch));
+            EXPECT_NEAR(c.dev(k, ch), a.dev(k, ch), 1e-10 * a.dev(k, ch));
+        }
+}
+
+TEST_P(EveryStatistic, MultiChannelEqualsChannelByChannel) {
+    std::mt19937_64 gen(3);
+    std::normal_distribution<double> g;
+    Eigen::MatrixXd y(3000, 3);
+    for (Eigen::Index i = 0; i < y.size(); ++i) y.data()[i] = g(gen);
+    const auto all = allanins::deviation(GetParam(), y, 10.0, DataType::rate, TauSpec::per_decade(5));
+    for (Eigen::Index c = 0; c < 3; ++c) {
+        const Eigen::VectorXd col = y.col(c);
+        const auto one = allanins::deviation(GetParam(), col, 10.0, DataType::rate, TauSpec::per_decade(5));
+        ASSERT_EQ(one.dev.rows(), all.dev.rows());
+        for (Eigen::Index k = 0; k < one.dev.rows(); ++k) EXPECT_DOUBLE_EQ(all.dev(k, c), one.dev(k, 0));
+    }
+}
+
+TEST_P(EveryStatistic, FloatInputAgreesWithDoubleWithinFloatPrecision) {
+    std::mt19937_64 gen(11);
+    std::normal_distribution<float> g;
+    Eigen::VectorXf yf(20000);
+    for (Eigen::Index i = 0; i < yf.size(); ++i) yf[i] = 9.80665f + 0.01f * g(gen);
+    const Eigen::VectorXd yd = yf.cast<double>();
+    const auto rf = allanins::deviation(GetParam(), yf, 100.0);
+    const auto rd = allanins::deviation(GetParam(), yd, 100.0);
+    // The float samples are converted exactly and accumulated in double, so the two agree to rounding.
+    for (Eigen::Index k = 0; k < rd.dev.rows(); ++k) EXPECT_NEAR(rf.dev(k, 0), rd.dev(k, 0), 1e-12 * rd.dev(k, 0));
+}
+
+TEST_P(EveryStatistic, LargeConstantLosesNoDigits) {
+    // An accelerometer channel: gravity plus noise 1e-6 times smaller. The constant must not change the
+    // statistics beyond the rounding of the input itself (|g| * 2^-52 relative to the noise: ~2e-10).
+    std::mt19937_64 gen(5);
+    std::normal_distribution<double> g;
+    const Eigen::Index N = 200000;
+    Eigen::VectorXd noise(N), with_g(N);
+    for (Eigen::Index i = 0; i < N; ++i) {
+        noise[i] = 9.80665e-6 * g(gen);
+        with_g[i] = 9.80665 + noise[i];
+        noise[i] = with_g[i] - 9.80665;  // the same noise as the input actually carries it
+    }
+    const auto a = allanins::deviation(GetParam(), with_g, 100.0);
+    const auto b = allanins::deviation(GetParam(), noise, 100.0);
+    for (Eigen::Index k = 0; k < a.dev.rows(); ++k) EXPECT_NEAR(a.dev(k, 0), b.dev(k, 0), 1e-8 * b.dev(k, 0));
+    // And as integrated phase (a velocity that grows by g every second), likewise.
+    Eigen::VectorXd x(N + 1);
+    x[0] = 0.0;
+    for (Eigen::Index i = 0; i < N; ++i) x[i + 1] = x[i] + with_g[i] / 100.0;
+    const auto c = allanins::deviation(GetParam(), x, 100.0, DataType::phase);
+    for (Eigen::Index k = 0; k < c.dev.rows(); ++k) EXPECT_NEAR(c.dev(k, 0), b.dev(k, 0), 1e-5 * b.dev(k, 0));
+}
+
+INSTANTIATE_TEST_SUITE_P(Allan, EveryStatistic,
+                         ::testing::Values(Statistic::adev, Statistic::oadev, Statistic::mdev, Statistic::tdev,
+                                           Statistic::hdev, Statistic::ohdev),
+                         [](const auto& info) { return std::string(allanins::name(info.param)); });
+
+// Least-squares slope of log(dev) against log(tau) between tau_lo and tau_hi.
+double loglog_slope(const allanins::AllanResult& r, double tau_lo, double tau_hi) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (Eigen::Index k = 0; k < r.taus.size(); ++k) {
+        if (r.taus[k] < tau_lo || r.taus[k] > tau_hi) continue;
+        const double lx = std::log(r.taus[k]), ly = std::log(r.dev(k, 0));
+        sx += lx;
+        sy += ly;
+        sxx += lx * lx;
+        sxy += lx * ly;
+        ++n;
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+TEST(Slopes, WhiteRateNoiseFallsAsMinusOneHalf) {
+    std::mt19937_64 gen(1);
+    std::normal_distribution<double> g;
+    Eigen::VectorXd y(1 << 20);
+    for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = g(gen);
+    const auto r = allanins::oadev(y, 100.0, DataType::rate, TauSpec::per_decade(10));
+    EXPECT_NEAR(loglog_slope(r, 0.01, 100.0), -0.5, 0.02);
+    // sigma(tau) = N / sqrt(tau) with N = sigma_y * sqrt(tau0)
+    EXPECT_NEAR(r.dev(0, 0), 1.0, 0.01);
+}
+
+TEST(Slopes, RandomWalkOfRateRisesAsPlusOneHalf) {
+    std::mt19937_64 gen(2);
+    std::normal_distribution<double> g;
+    Eigen::VectorXd y(1 << 20);
+    double w = 0;
+    for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = (w += g(gen));
+    const auto r = allanins::oadev(y, 100.0, DataType::rate, TauSpec::per_decade(10));
+    EXPECT_NEAR(loglog_slope(r, 0.1, 100.0), 0.5, 0.05);
+}
+
+TEST(Grids, OctaveDecadePerDecadeAllAndList) {
+    const Eigen::VectorXd y = nbs1000();
+    EXPECT_EQ(allanins::oadev(y, 1.0).m, (std::vector<std::int64_t>{1, 2, 4, 8, 16, 32, 64, 128, 256}));
+    EXPECT_EQ(allanins::oadev(y, 1.0, DataType::rate, TauSpec::decade()).m,
+              (std::vector<std::int64_t>{1, 2, 4, 10, 20, 40, 100, 200, 400}));
+    EXPECT_EQ(allanins::mdev(y, 1.0, DataType::rate, TauSpec::per_decade(2)).m,
+              (std::vector<std::int64_t>{1, 3, 10, 32, 100, 316}));
+    EXPECT_EQ(allanins::ohdev(y, 1.0, DataType::rate, TauSpec::all()).m.size(), 333u);
+    EXPECT_EQ(allanins::oadev(y, 2.0, DataType::rate, TauSpec::list({3.0, 0.5, 1.24, 3.0})).m,
+              (std::vector<std::int64_t>{1, 2, 6}));
+    // the last octave point keeps at least one term
+    const auto r = allanins::oadev(y, 1.0);
+    EXPECT_EQ(r.n(r.n.rows() - 1, 0), 1001 - 2 * 256);
+}
+
+TEST(BadInput, NamesTheProblem) {
+    const Eigen::VectorXd y = nbs1000();
+    auto message = [](auto&& f) {
+        try {
+            f();
+        } catch (const allanins::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string("no exception");
+    };
+    EXPECT_NE(message([&] { allanins::oadev(y, 0.0); }).find("rate"), std::string::npos);
+    EXPECT_NE(message([&] { allanins::oadev(y, -1.0); }).find("-1"), std::string::npos);
+    EXPECT_NE(message([&] { allanins::oadev(y, NAN); }).find("rate"), std::string::npos);
+    Eigen::VectorXd bad = y;
+    bad[17] = NAN;
+    EXPECT_NE(message([&] { allanins::oadev(bad, 1.0); }).find("sample 17 of channel 0"), std::string::npos);
+    Eigen::MatrixXd two(100, 2);
+    two.setOnes();
+    two(42, 1) = INFINITY;
+    EXPECT_NE(message([&] { allanins::hdev(two, 1.0); }).find("sample 42 of channel 1"), std::string::npos);
+    EXPECT_NE(message([&] { allanins::oadev(Eigen::VectorXd::Ones(1), 1.0); }).find("at least 2"),
+              std::string::npos);
+    EXPECT_NE(message([&] { allanins::ohdev(Eigen::VectorXd::Ones(3), 1.0, DataType::phase); }).find("at least 4"),
+              std::string::npos);
+    EXPECT_NE(message([&] { allanins::oadev(y, 1.0, DataType::rate, TauSpec::list({})); }).find("empty"),
+              std::string::npos);
+    EXPECT_NE(message([&] { allanins::oadev(y, 1.0, DataType::rate, TauSpec::list({501.0})); }).find("beyond"),
+              std::string::npos);
+    EXPECT_NE(message([&] { allanins::oadev(y, 1.0, DataType::rate, TauSpec::list({0.2})); }).find("shorter"),
+              std::string::npos);
+    EXPECT_NE(message([&] { allanins::oadev(Eigen::MatrixXd(10, 0), 1.0); }).find("no channel"), std::string::npos);
+    EXPECT_THROW(TauSpec::per_decade(0), allanins::invalid_argument);
+    EXPECT_THROW(allanins::oadev(y, 0.0), std::invalid_argument);  // derives from the std type
+}
+
+}  // namespace
