@@ -1,0 +1,228 @@
+// Sensor-noise synthesis for the five-term Allan model (see the design note in spectral.hpp).
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <complex>
+#include <cstdint>
+#include <vector>
+
+#include "allanins/spectral.hpp"
+#include "fftw_backend.hpp"
+
+namespace allanins {
+namespace {
+
+constexpr double kTwoPi = 6.28318530717958647692;
+
+std::uint64_t splitmix64(std::uint64_t& x) {
+    std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+// xoshiro256++ (Blackman and Vigna 2019), state filled by SplitMix64 as its authors recommend.
+class Rng {
+public:
+    explicit Rng(std::uint64_t seed) {
+        for (auto& w : s_) w = splitmix64(seed);
+    }
+    std::uint64_t next() {
+        const std::uint64_t result = rotl(s_[0] + s_[3], 23) + s_[0];
+        const std::uint64_t t = s_[1] << 17;
+        s_[2] ^= s_[0];
+        s_[3] ^= s_[1];
+        s_[1] ^= s_[2];
+        s_[0] ^= s_[3];
+        s_[2] ^= t;
+        s_[3] = rotl(s_[3], 45);
+        return result;
+    }
+    /// Uniform on the open interval (0, 1), 53-bit resolution.
+    double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
+    /// Fills out[0..n) with independent standard normals (Box-Muller, both outputs used).
+    void normals(double* out, std::size_t n) {
+        std::size_t i = 0;
+        for (; i + 1 < n; i += 2) {
+            const double r = std::sqrt(-2.0 * std::log(uniform()));
+            const double a = kTwoPi * uniform();
+            out[i] = r * std::cos(a);
+            out[i + 1] = r * std::sin(a);
+        }
+        if (i < n) out[i] = std::sqrt(-2.0 * std::log(uniform())) * std::cos(kTwoPi * uniform());
+    }
+
+private:
+    static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+    std::uint64_t s_[4];
+};
+
+enum class Term : std::uint64_t { Q = 1, N = 2, B = 3, K = 4 };
+
+// The seed of one term's stream of one channel: a hash of (seed, channel, term).
+std::uint64_t stream_seed(std::uint64_t seed, Eigen::Index channel, Term term) {
+    std::uint64_t x = seed;
+    std::uint64_t h = splitmix64(x);
+    x = h ^ (static_cast<std::uint64_t>(channel) * 0xD1B54A32D192ED03ULL);
+    h = splitmix64(x);
+    x = h ^ (static_cast<std::uint64_t>(term) * 0x8CB92BA72F3D8DD7ULL);
+    return splitmix64(x);
+}
+
+void check_spec(const NoiseSpec& s, std::size_t c) {
+    const auto nonneg = [c](double v, const char* name) {
+        ALLANINS_CHECK(std::isfinite(v) && v >= 0.0, "channel ", c, ": ", name, " must be finite and >= 0, got ", v);
+    };
+    nonneg(s.Q, "Q");
+    nonneg(s.N, "N");
+    nonneg(s.B, "B");
+    nonneg(s.K, "K");
+    ALLANINS_CHECK(std::isfinite(s.R), "channel ", c, ": R must be finite, got ", s.R);
+}
+
+// Spectrum of the Kasdin-Walter 1/f filter, h_0 = 1, h_k = h_{k-1} (k - 1/2) / k for k < n,
+// zero-padded to the FFT size m >= 2n - 1 so that the product of spectra is a linear convolution.
+class FlickerFilter {
+public:
+    FlickerFilter(Eigen::Index n, int m)
+        : n_(n), m_(m), fwd_(detail::fftw::plan(detail::fftw::Kind::r2c, m)),
+          inv_(detail::fftw::plan(detail::fftw::Kind::c2r, m)),
+          spectrum_(static_cast<std::size_t>(m) / 2 + 1) {
+        detail::fftw::Buffer<double> h(static_cast<std::size_t>(m));
+        h[0] = 1.0;
+        for (Eigen::Index k = 1; k < n; ++k) h[k] = h[k - 1] * (static_cast<double>(k) - 0.5) / static_cast<double>(k);
+        std::fill(h.data() + n, h.data() + m, 0.0);
+        fwd_->execute_r2c(h.data(), spectrum_.data());
+        const double inv_m = 1.0 / static_cast<double>(m);  // c2r is unnormalised
+        for (std::size_t i = 0; i < spectrum_.size(); ++i) spectrum_[i] *= inv_m;
+    }
+
+    // y[0..n) += B * (h * w)[0..n) for white w from rng.
+    void add(double B, Rng& rng, double* y) const {
+        const std::size_t m = static_cast<std::size_t>(m_);
+        detail::fftw::Buffer<double> x(m);
+        detail::fftw::Buffer<std::complex<double>> X(m / 2 + 1);
+        rng.normals(x.data(), static_cast<std::size_t>(n_));
+        std::fill(x.data() + n_, x.data() + m, 0.0);
+        fwd_->execute_r2c(x.data(), X.data());
+        for (std::size_t i = 0; i < X.size(); ++i) X[i] *= spectrum_[i];
+        inv_->execute_c2r(X.data(), x.data());
+        for (Eigen::Index k = 0; k < n_; ++k) y[k] += B * x[k];
+    }
+
+private:
+    Eigen::Index n_;
+    int m_;
+    std::shared_ptr<const detail::fftw::Plan> fwd_, inv_;
+    detail::fftw::Buffer<std::complex<double>> spectrum_;
+};
+
+// One channel into y[0..n), zeroed by the caller.
+void synthesize_channel(Eigen::Index n, double tau0, const NoiseSpec& s, std::uint64_t seed, Eigen::Index channel,
+                        const FlickerFilter* flicker, std::vector<double>& scratch, double* y) {
+    const std::size_t un = static_cast<std::size_t>(n);
+    if (s.N > 0.0) {
+        Rng rng(stream_seed(seed, channel, Term::N));
+        rng.normals(scratch.data(), un);
+        const double sd = s.N / std::sqrt(tau0);
+        for (std::size_t k = 0; k < un; ++k) y[k] += sd * scratch[k];
+    }
+    if (s.K > 0.0) {
+        // Rate w(t), a Wiener process of intensity K^2: the tick average is drawn jointly with the
+        // end-of-tick value (covariances tau0/2 and tau0/3 with a unit Wiener process over the tick).
+        Rng rng(stream_seed(seed, channel, Term::K));
+        const double sd = s.K * std::sqrt(tau0);
+        const double inv_sqrt12 = 1.0 / std::sqrt(12.0);
+        double w = 0.0;
+        const std::size_t chunk = std::min<std::size_t>(scratch.size() & ~std::size_t(1), 1u << 16);
+        for (std::size_t k0 = 0; k0 < un; k0 += chunk / 2) {
+            const std::size_t len = std::min(chunk / 2, un - k0);
+            rng.normals(scratch.data(), 2 * len);
+            for (std::size_t j = 0; j < len; ++j) {
+                const double a = scratch[2 * j], b = scratch[2 * j + 1];
+                y[k0 + j] += w + sd * (0.5 * a + inv_sqrt12 * b);
+                w += sd * a;
+            }
+        }
+    }
+    if (s.Q > 0.0) {
+        // Angle error uniform on [-sqrt(3) Q, sqrt(3) Q] (standard deviation Q), differenced.
+        Rng rng(stream_seed(seed, channel, Term::Q));
+        const double half = std::sqrt(3.0) * s.Q;
+        const double inv_tau0 = 1.0 / tau0;
+        double q_prev = half * (2.0 * rng.uniform() - 1.0);
+        for (std::size_t k = 0; k < un; ++k) {
+            const double q = half * (2.0 * rng.uniform() - 1.0);
+            y[k] += (q - q_prev) * inv_tau0;
+            q_prev = q;
+        }
+    }
+    if (s.B > 0.0) {
+        Rng rng(stream_seed(seed, channel, Term::B));
+        flicker->add(s.B, rng, y);
+    }
+    if (s.R != 0.0) {
+        for (std::size_t k = 0; k < un; ++k) y[k] += s.R * (static_cast<double>(k) + 0.5) * tau0;
+    }
+}
+
+void check_common(Eigen::Index n, double rate_hz, const std::vector<NoiseSpec>& channels) {
+    ALLANINS_CHECK(n >= 2, "synthesize needs n >= 2 samples, got ", n);
+    ALLANINS_CHECK(std::isfinite(rate_hz) && rate_hz > 0.0, "rate must be finite and > 0 Hz, got ", rate_hz);
+    ALLANINS_CHECK(!channels.empty(), "synthesize needs at least one channel, got 0");
+    for (std::size_t c = 0; c < channels.size(); ++c) check_spec(channels[c], c);
+}
+
+// The shared engine: element (i, c) goes to out[i * rs + c * cs].
+void synthesize_strided(double* out, Eigen::Index rs, Eigen::Index cs, Eigen::Index n, double rate_hz,
+                        const std::vector<NoiseSpec>& channels, std::uint64_t seed, SynthesisOutput output) {
+    const double tau0 = 1.0 / rate_hz;
+    const bool any_flicker =
+        std::any_of(channels.begin(), channels.end(), [](const NoiseSpec& s) { return s.B > 0.0; });
+    std::unique_ptr<FlickerFilter> flicker;
+    if (any_flicker) {
+        const long long m = detail::fftw::good_size(2LL * static_cast<long long>(n) - 1);
+        ALLANINS_CHECK(m <= INT_MAX, "flicker synthesis of n = ", n,
+                       " samples needs an FFT beyond FFTW's int sizes (n <= about 1e9)");
+        flicker = std::make_unique<FlickerFilter>(n, static_cast<int>(m));
+    }
+    std::vector<double> y(static_cast<std::size_t>(n));
+    std::vector<double> scratch(std::max<std::size_t>(static_cast<std::size_t>(n), 2));
+    const double scale = (output == SynthesisOutput::increment) ? tau0 : 1.0;
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+        std::fill(y.begin(), y.end(), 0.0);
+        synthesize_channel(n, tau0, channels[c], seed, static_cast<Eigen::Index>(c), flicker.get(), scratch, y.data());
+        double* col = out + static_cast<Eigen::Index>(c) * cs;
+        for (Eigen::Index k = 0; k < n; ++k) col[k * rs] = scale * y[static_cast<std::size_t>(k)];
+    }
+}
+
+}  // namespace
+
+Eigen::MatrixXd synthesize(Eigen::Index n, double rate_hz, const std::vector<NoiseSpec>& channels,
+                           std::uint64_t seed, SynthesisOutput output) {
+    check_common(n, rate_hz, channels);
+    Eigen::MatrixXd out(n, static_cast<Eigen::Index>(channels.size()));
+    synthesize_strided(out.data(), 1, n, n, rate_hz, channels, seed, output);
+    return out;
+}
+
+Eigen::VectorXd synthesize(Eigen::Index n, double rate_hz, const NoiseSpec& spec, std::uint64_t seed,
+                           SynthesisOutput output) {
+    const std::vector<NoiseSpec> one{spec};
+    check_common(n, rate_hz, one);
+    Eigen::VectorXd out(n);
+    synthesize_strided(out.data(), 1, n, n, rate_hz, one, seed, output);
+    return out;
+}
+
+void synthesize_into(Eigen::Ref<RowMatrixXd> out, double rate_hz, const std::vector<NoiseSpec>& channels,
+                     std::uint64_t seed, SynthesisOutput output) {
+    check_common(out.rows(), rate_hz, channels);
+    ALLANINS_CHECK(out.cols() == static_cast<Eigen::Index>(channels.size()), "output has ", out.cols(),
+                   " columns for ", channels.size(), " channels");
+    synthesize_strided(out.data(), out.outerStride(), 1, out.rows(), rate_hz, channels, seed, output);
+}
+
+}  // namespace allanins
