@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs what allanins needs on Debian 12 (run as root): the build tools and libraries from Debian's
+# packages, the Python ones from PyPI. Anything already present is left as it is.
+set -euo pipefail
+
+apt_packages=(build-essential cmake ninja-build pkg-config git
+              libeigen3-dev libfftw3-dev libgtest-dev libbenchmark-dev
+              python3 python3-pip python3-venv)
+missing=()
+for p in "${apt_packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "== apt-get install ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# Debian marks its Python as externally managed; allanins is installed into it on purpose.
+export PIP_BREAK_SYSTEM_PACKAGES=1 PIP_ROOT_USER_ACTION=ignore PIP_DISABLE_PIP_VERSION_CHECK=1
+PY=${PYTHON:-python3}
+need=()
+"$PY" -c "import numpy" 2>/dev/null || need+=("numpy>=1.23")
+"$PY" -c "import matplotlib" 2>/dev/null || need+=("matplotlib>=3.5")
+"$PY" -c "import pytest" 2>/dev/null || need+=("pytest>=7")
+"$PY" -c "import yaml" 2>/dev/null || need+=("pyyaml>=6")
+"$PY" -c "import scipy" 2>/dev/null || need+=("scipy>=1.9")
+"$PY" -c "import allantools" 2>/dev/null || need+=("allantools==2024.6")
+"$PY" -c "import pybind11" 2>/dev/null || need+=("pybind11>=2.12")
+"$PY" -c "import scikit_build_core" 2>/dev/null || need+=("scikit-build-core>=0.10")
+if [ ${#need[@]} -gt 0 ]; then
+    echo "== pip install ${need[*]}"
+    "$PY" -m pip install -q "${need[@]}"
+fi

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs every test: the C++ tests (ctest), the same again under AddressSanitizer and
+# UndefinedBehaviorSanitizer, then the Python package is built and installed and pytest runs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-$(nproc)}
+PY=${PYTHON:-python3}
+export PIP_BREAK_SYSTEM_PACKAGES=1 PIP_ROOT_USER_ACTION=ignore PIP_DISABLE_PIP_VERSION_CHECK=1
+
+echo "== C++ tests (Release)"
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DALLANINS_BUILD_TESTS=ON \
+      -DALLANINS_BUILD_BENCH=ON -DALLANINS_NATIVE=ON >/dev/null
+cmake --build build/release -j"$JOBS"
+ctest --test-dir build/release -j"$JOBS" --output-on-failure
+
+echo "== C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+san="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DALLANINS_BUILD_TESTS=ON \
+      -DALLANINS_OPENMP=OFF -DCMAKE_CXX_FLAGS="$san" -DCMAKE_EXE_LINKER_FLAGS="$san" \
+      -DCMAKE_SHARED_LINKER_FLAGS="$san" >/dev/null
+cmake --build build/sanitize -j"$JOBS"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build/sanitize -j"$JOBS" --output-on-failure -E '^consumer\.'
+
+echo "== Python package and tests"
+"$PY" -m pip install -q .
+"$PY" -m pytest -q
