@@ -1,0 +1,280 @@
+#pragma once
+/// @file
+/// @brief Confidence intervals of the Allan-family deviations: noise identification at each tau,
+/// equivalent degrees of freedom, chi-squared bounds (NIST SP 1065 sections 5.3-5.6).
+///
+/// Design note.
+/// - Noise type. At each averaging factor m the power-law exponent alpha of the frequency noise
+///   (S_y ~ f^alpha: +2 white phase, +1 flicker phase, 0 white frequency, -1 flicker frequency,
+///   -2 random-walk frequency; -3, -4 for the Hadamard family) is identified, as Stable32 does:
+///   * by the lag-1 autocorrelation method of Riley and Greenhall ("Power law noise identification
+///     using the lag 1 autocorrelation", EFTF 2004) when the phase decimated by m has at least
+///     30 points: remove a quadratic from the decimated phase, difference it until rho = r1/(1+r1)
+///     < 0.25 (at most 2 times for the Allan family, 3 for the Hadamard), alpha = 2 - 2d - round(2 rho);
+///   * otherwise by the B1 ratio (Barnes 1969; SP 1065 section 5.6.2: classical over Allan variance of
+///     the non-overlapping averages at tau, compared with its theoretical value for each mu, decided at
+///     geometric means; for the overlapping statistics the denominator is the overlapping Allan
+///     variance, as Stable32's identifications imply), with the R(n) = Mod var / var ratio to separate white from flicker phase.
+///     R(n) also overrides B1 when it is nearer white frequency noise's value (1/2) than flicker phase's.
+///     With fewer than 3 averages the point inherits the type of the previous tau (0 for the first).
+///   The result is clamped to what the statistic admits (alpha >= -2 for the Allan family, >= -4 for
+///   the Hadamard family).
+/// - EDF. Greenhall and Riley's algorithm ("Uncertainty of stability variances based on finite
+///   differences", 2003), detail/edf.hpp: d = 2 for adev, oadev, mdev, tdev; d = 3 for hdev, ohdev;
+///   overlapping for oadev, mdev, tdev, ohdev; modified for mdev, tdev.
+/// - Interval. dev * sqrt(edf / chi2_{(1+cl)/2}(edf)) to dev * sqrt(edf / chi2_{(1-cl)/2}(edf)), the
+///   two-sided interval at confidence cl (SP 1065 eq. 44); cl = 0.683 is Stable32's default.
+///   The chi-squared quantile is computed here (detail/chi2.hpp), so this header needs only Eigen.
+/// - Cost: O(Nx) per channel for the whole octave grid (the identification at m works on every m-th
+///   phase point); the few B1 points cost one O(Nx) pass each.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "allanins/allan.hpp"
+#include "allanins/detail/chi2.hpp"
+#include "allanins/detail/edf.hpp"
+#include "allanins/errors.hpp"
+
+namespace allanins {
+
+/// @brief Confidence intervals of one AllanResult, M x C like its dev.
+struct ConfidenceResult {
+    double confidence = 0.683;                           ///< two-sided confidence level of dev_lo, dev_hi
+    Eigen::MatrixXd edf;                                 ///< equivalent degrees of freedom
+    Eigen::MatrixXd dev_lo;                              ///< lower bound of dev
+    Eigen::MatrixXd dev_hi;                              ///< upper bound of dev
+    Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic> alpha;  ///< noise type used (S_y ~ f^alpha)
+};
+
+/// Order of the phase difference of @p s: 2 for the Allan family, 3 for the Hadamard family.
+inline int difference_order(Statistic s) { return (s == Statistic::hdev || s == Statistic::ohdev) ? 3 : 2; }
+
+/// Smallest noise exponent alpha for which @p s converges (alpha + 2d > 1).
+inline int min_alpha(Statistic s) { return 2 - 2 * difference_order(s); }
+
+/// @brief Greenhall-Riley equivalent degrees of freedom of statistic @p s at averaging factor @p m for
+/// @p n_phase phase points and noise type @p alpha.
+/// @throws invalid_argument for alpha outside [min_alpha(s), 2] or m without a term.
+inline double edf(Statistic s, int alpha, std::int64_t m, std::int64_t n_phase) {
+    ALLANINS_CHECK(alpha <= 2 && alpha >= min_alpha(s), "noise exponent alpha = ", alpha, " is outside [",
+                   min_alpha(s), ", 2] for ", name(s));
+    ALLANINS_CHECK(m >= 1 && number_of_terms(s, n_phase, m) >= 1, "averaging factor m = ", m,
+                   " has no term for ", n_phase, " phase points (", name(s), ")");
+    const bool overlapping = s == Statistic::oadev || s == Statistic::mdev || s == Statistic::tdev ||
+                             s == Statistic::ohdev;
+    const bool modified = s == Statistic::mdev || s == Statistic::tdev;
+    const double v = detail::edf_greenhall(alpha, difference_order(s), m, n_phase, overlapping, modified);
+    ALLANINS_ASSERT(std::isfinite(v) && v > 0.0);
+    return v;
+}
+
+/// @brief Two-sided chi-squared interval [lo, hi] of a deviation @p dev with @p edf degrees of freedom at
+/// confidence @p cl (NIST SP 1065 eq. 44).
+/// @throws invalid_argument for cl outside (0, 1) or edf not positive.
+inline void chi2_interval(double dev, double edf, double cl, double& lo, double& hi) {
+    ALLANINS_CHECK(cl > 0.0 && cl < 1.0, "the confidence level must be in (0, 1), got ", cl);
+    ALLANINS_CHECK(edf > 0.0 && std::isfinite(edf), "the degrees of freedom must be positive, got ", edf);
+    lo = dev * std::sqrt(edf / detail::chi2_quantile(0.5 * (1.0 + cl), edf));
+    hi = dev * std::sqrt(edf / detail::chi2_quantile(0.5 * (1.0 - cl), edf));
+}
+
+namespace detail {
+
+/// Lag-1 autocorrelation of x (Riley & Greenhall 2004, eq. 2).
+inline double lag1_acf(const std::vector<double>& x) {
+    const std::size_t n = x.size();
+    double mu = 0.0;
+    for (double v : x) mu += v;
+    mu /= static_cast<double>(n);
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double a = x[i] - mu;
+        den += a * a;
+        if (i + 1 < n) num += a * (x[i + 1] - mu);
+    }
+    return den > 0.0 ? num / den : 0.0;
+}
+
+/// Removes the least-squares quadratic in the index from x.
+inline void remove_quadratic(std::vector<double>& x) {
+    const auto n = static_cast<Eigen::Index>(x.size());
+    if (n < 3) return;
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    const double half = 0.5 * static_cast<double>(n - 1);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const double t = (static_cast<double>(i) - half) / std::max(half, 1.0);
+        const Eigen::Vector3d p(1.0, t, t * t);
+        A += p * p.transpose();
+        b += p * x[static_cast<std::size_t>(i)];
+    }
+    const Eigen::Vector3d c = A.ldlt().solve(b);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const double t = (static_cast<double>(i) - half) / std::max(half, 1.0);
+        x[static_cast<std::size_t>(i)] -= c[0] + c[1] * t + c[2] * t * t;
+    }
+}
+
+/// Lag-1 ACF noise identification of phase decimated by m (see the design note).
+inline int noise_id_acf(const std::vector<double>& u, std::int64_t m, int dmax) {
+    std::vector<double> x;
+    x.reserve(u.size() / static_cast<std::size_t>(m) + 1);
+    for (std::size_t i = 0; i < u.size(); i += static_cast<std::size_t>(m)) x.push_back(u[i]);
+    remove_quadratic(x);
+    for (int d = 0;; ++d) {
+        const double r1 = lag1_acf(x);
+        const double rho = r1 / (1.0 + r1);
+        if (rho < 0.25 || d >= dmax) return 2 - 2 * d - static_cast<int>(std::lround(2.0 * rho));
+        for (std::size_t i = 0; i + 1 < x.size(); ++i) x[i] = x[i + 1] - x[i];
+        x.pop_back();
+    }
+}
+
+/// Theoretical B1 ratio for N averages and tau exponent mu of the Allan variance (Barnes 1969).
+inline double b1_theory(double N, int mu) {
+    if (mu == 0) return N * std::log(N) / (2.0 * (N - 1.0) * std::log(2.0));
+    return N * (1.0 - std::pow(N, mu)) / (2.0 * (N - 1.0) * (1.0 - std::pow(2.0, mu)));
+}
+
+/// B1-ratio noise identification (with R(n) for phase noise) at averaging factor m; returns
+/// `fallback` when there are fewer than 3 averages.
+inline int noise_id_b1(const std::vector<double>& u, std::int64_t m, int fallback, bool overlapping) {
+    const auto nx = static_cast<std::int64_t>(u.size());
+    const std::int64_t nb = (nx - 1) / m;
+    if (nb < 3) return fallback;
+    std::vector<double> y(static_cast<std::size_t>(nb));
+    double mean = 0.0;
+    for (std::int64_t j = 0; j < nb; ++j) {
+        y[static_cast<std::size_t>(j)] =
+            (u[static_cast<std::size_t>((j + 1) * m)] - u[static_cast<std::size_t>(j * m)]) / static_cast<double>(m);
+        mean += y[static_cast<std::size_t>(j)];
+    }
+    mean /= static_cast<double>(nb);
+    double var = 0.0, avar = 0.0;
+    for (std::int64_t j = 0; j < nb; ++j) {
+        const double a = y[static_cast<std::size_t>(j)] - mean;
+        var += a * a;
+        if (j + 1 < nb) {
+            const double dd = y[static_cast<std::size_t>(j + 1)] - y[static_cast<std::size_t>(j)];
+            avar += dd * dd;
+        }
+    }
+    var /= static_cast<double>(nb - 1);
+    avar /= 2.0 * static_cast<double>(nb - 1);
+    const double md = static_cast<double>(m);
+    const std::int64_t n_mod = nx - 3 * m + 1, n_al = nx - 2 * m;
+    const double ovar = n_al >= 1 ? sum_sq_diff2(u.data(), n_al, m, 1) / (2.0 * md * md * static_cast<double>(n_al)) : 0.0;
+    if (overlapping && ovar > 0.0) avar = ovar;
+    if (!(avar > 0.0)) return fallback;
+    const double b1 = var / avar;
+    const double N = static_cast<double>(nb);
+    int mu = -2;
+    for (int hi = 1; hi > -2; --hi) {
+        if (b1 > std::sqrt(b1_theory(N, hi) * b1_theory(N, hi - 1))) {
+            mu = hi;
+            break;
+        }
+    }
+    if (mu > -2) return -mu - 1;
+    // white or flicker phase: R(n) = Mod var / var (SP 1065 section 5.6.3), theory with f_h = 1 / (2 tau0)
+    if (n_mod < 1 || n_al < 1) return 2;
+    const double mvar = sum_sq_mod(u.data(), nx, m) / (2.0 * md * md * md * md * static_cast<double>(n_mod));
+    if (!(ovar > 0.0)) return 2;
+    const double rn = mvar / ovar;
+    const double pi = 3.14159265358979323846;
+    const double r_white = 1.0 / md;
+    const double r_flicker = (3.0 * std::log(256.0 / 27.0) / (8.0 * pi * pi)) /
+                             ((1.038 + 3.0 * std::log(pi * md)) / (4.0 * pi * pi));
+    // A ratio nearer white frequency noise's (about 1/2) than flicker phase's overrides B1: with a handful of
+    // averages B1 scatters widely, R(n) (an overlapping estimate) much less.
+    if (rn > std::sqrt(r_flicker * 0.5)) return 0;
+    return rn > std::sqrt(r_white * r_flicker) ? 1 : 2;
+}
+
+}  // namespace detail
+
+/// @brief Identifies the power-law noise type alpha (S_y ~ f^alpha) of normalised phase @p u at
+/// averaging factor @p m for statistic @p s (see the design note). @p fallback is used where the data
+/// are too short for any method (fewer than 3 averages).
+inline int identify_noise(const std::vector<double>& u, std::int64_t m, Statistic s, int fallback = 0) {
+    const auto nx = static_cast<std::int64_t>(u.size());
+    const std::int64_t n_dec = (nx + m - 1) / m;
+    const int a = n_dec >= 30 ? detail::noise_id_acf(u, m, difference_order(s)) : detail::noise_id_b1(u, m, fallback, s != Statistic::adev && s != Statistic::hdev);
+    if (a == fallback) return fallback;
+    return std::clamp(a, min_alpha(s), 2);
+}
+
+/// @brief Intervals for a result whose noise types are known: @p alpha is M x C (or 1 x C, or 1 x 1,
+/// broadcast).
+/// @throws invalid_argument for a shape mismatch, an alpha the statistic does not admit, cl outside (0, 1).
+inline ConfidenceResult confidence(const AllanResult& r, const Eigen::Ref<const Eigen::MatrixXi>& alpha,
+                                   double cl = 0.683) {
+    const Eigen::Index M = r.dev.rows(), C = r.dev.cols();
+    ALLANINS_CHECK((alpha.rows() == M || alpha.rows() == 1) && (alpha.cols() == C || alpha.cols() == 1),
+                   "alpha is ", alpha.rows(), " x ", alpha.cols(), ", the result ", M, " x ", C);
+    ALLANINS_CHECK(cl > 0.0 && cl < 1.0, "the confidence level must be in (0, 1), got ", cl);
+    ConfidenceResult out;
+    out.confidence = cl;
+    out.edf.resize(M, C);
+    out.dev_lo.resize(M, C);
+    out.dev_hi.resize(M, C);
+    out.alpha.resize(M, C);
+    for (Eigen::Index c = 0; c < C; ++c)
+        for (Eigen::Index k = 0; k < M; ++k) {
+            const int a = alpha(alpha.rows() == 1 ? 0 : k, alpha.cols() == 1 ? 0 : c);
+            out.alpha(k, c) = a;
+            out.edf(k, c) = edf(r.statistic, a, r.m[static_cast<std::size_t>(k)], r.n_phase);
+            chi2_interval(r.dev(k, c), out.edf(k, c), cl, out.dev_lo(k, c), out.dev_hi(k, c));
+        }
+    return out;
+}
+
+/// @brief Noise identification, EDF and chi-squared interval at every point of @p r, from the data
+/// that produced it.
+/// @param r    a result of deviation() on @p data
+/// @param data the same N x C samples, rate and type as given to deviation()
+/// @param type what the samples are
+/// @param cl   two-sided confidence level, in (0, 1); 0.683 (Stable32's default) gives 1-sigma bounds
+/// @throws invalid_argument when @p data do not match @p r (rows, columns) or cl is outside (0, 1).
+template <typename Derived>
+ConfidenceResult confidence(const AllanResult& r, const Eigen::MatrixBase<Derived>& data, DataType type,
+                            double cl = 0.683) {
+    using Scalar = typename Derived::Scalar;
+    static_assert(std::is_floating_point<Scalar>::value, "allanins: data must be float or double");
+    const std::int64_t nx = type == DataType::phase ? data.rows() : data.rows() + 1;
+    ALLANINS_CHECK(nx == r.n_phase, "the data give ", nx, " phase points, the result was computed from ",
+                   r.n_phase);
+    ALLANINS_CHECK(data.cols() == r.dev.cols(), "the data have ", data.cols(), " channels, the result ",
+                   r.dev.cols());
+    ALLANINS_CHECK(cl > 0.0 && cl < 1.0, "the confidence level must be in (0, 1), got ", cl);
+    const Eigen::Index M = r.dev.rows(), C = r.dev.cols();
+    Eigen::MatrixXi alpha(M, C);
+    std::vector<double> u;
+    const double rate = 1.0 / r.tau0;
+    for (Eigen::Index c = 0; c < C; ++c) {
+        detail::to_phase(data, c, type, rate, u);
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(dynamic, 1)
+#endif
+        for (Eigen::Index k = 0; k < M; ++k) {
+            const std::int64_t m = r.m[static_cast<std::size_t>(k)];
+            // -100 marks "too short": resolved below from the previous tau
+            alpha(k, c) = identify_noise(u, m, r.statistic, -100);
+        }
+        int prev = 0;
+        for (Eigen::Index k = 0; k < M; ++k) {
+            if (alpha(k, c) < min_alpha(r.statistic)) alpha(k, c) = prev;
+            prev = alpha(k, c);
+        }
+    }
+    return confidence(r, alpha, cl);
+}
+
+}  // namespace allanins
