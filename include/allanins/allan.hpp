@@ -28,6 +28,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -115,51 +116,88 @@ inline std::int64_t min_samples(Statistic s, DataType t) {
     return t == DataType::phase ? nx : nx - 1;
 }
 
-/// Checks the samples of every channel; throws naming the first non-finite one.
+/// In-place inclusive prefix sum of v[0..n), Kahan-compensated. The record is cut into kLanes chunks
+/// whose running sums advance together (independent dependency chains, so the compensated sum costs
+/// about what a plain one does); each chunk starts from the compensated total of the chunks before it.
+inline void compensated_prefix_sum(double* v, Eigen::Index n) {
+    constexpr Eigen::Index kLanes = 8;
+    if (n < 64 * kLanes) {
+        double s = 0.0, c = 0.0;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const double y = v[i] - c;
+            const double t = s + y;
+            c = (t - s) - y;
+            s = t;
+            v[i] = s;
+        }
+        return;
+    }
+    const Eigen::Index L = (n + kLanes - 1) / kLanes;
+    double s[kLanes], c[kLanes];
+    // lane totals, then their compensated prefix: the starting value of each lane
+    double off = 0.0, offc = 0.0;
+    for (Eigen::Index k = 0; k < kLanes; ++k) {
+        const Eigen::Index b = k * L, e = std::min(n, b + L);
+        const double tot = Eigen::Map<const Eigen::VectorXd>(v + b, e - b).sum();  // vectorised, pairwise-like
+        s[k] = off;
+        c[k] = offc;
+        const double y = tot - offc;
+        const double t = off + y;
+        offc = (t - off) - y;
+        off = t;
+    }
+    const Eigen::Index last = n - (kLanes - 1) * L;  // length of the last lane (<= L)
+    auto step = [&](Eigen::Index k, Eigen::Index j) {
+        double& x = v[k * L + j];
+        const double y = x - c[k];
+        const double t = s[k] + y;
+        c[k] = (t - s[k]) - y;
+        s[k] = t;
+        x = t;
+    };
+    for (Eigen::Index j = 0; j < last; ++j) {
+#if defined(__GNUC__)
+#pragma GCC unroll 8
+#endif
+        for (Eigen::Index k = 0; k < kLanes; ++k) step(k, j);
+    }
+    for (Eigen::Index j = last; j < L; ++j)
+        for (Eigen::Index k = 0; k < kLanes - 1; ++k) step(k, j);
+}
+
+/// Throws naming the first non-finite sample of channel @p c (called once a channel is known to hold one).
 template <typename Derived>
-void check_finite(const Eigen::MatrixBase<Derived>& data) {
-    for (Eigen::Index c = 0; c < data.cols(); ++c)
-        for (Eigen::Index i = 0; i < data.rows(); ++i)
-            if (!std::isfinite(static_cast<double>(data(i, c))))
-                throw_invalid("sample ", i, " of channel ", c, " is not finite (", static_cast<double>(data(i, c)),
-                              ")");
+[[noreturn]] void throw_first_non_finite(const Eigen::MatrixBase<Derived>& data, Eigen::Index c) {
+    for (Eigen::Index i = 0; i < data.rows(); ++i)
+        if (!std::isfinite(static_cast<double>(data(i, c))))
+            throw_invalid("sample ", i, " of channel ", c, " is not finite (", static_cast<double>(data(i, c)), ")");
+    throw_invalid("channel ", c, " holds a value that is not finite");
 }
 
 /// Writes the normalised phase record of channel @p c into @p u (see the file's design note).
+/// @throws invalid_argument naming the first non-finite sample of the channel.
 template <typename Derived>
 void to_phase(const Eigen::MatrixBase<Derived>& data, Eigen::Index c, DataType type, double rate,
               std::vector<double>& u) {
     const Eigen::Index N = data.rows();
-    auto at = [&](Eigen::Index i) { return static_cast<double>(data(i, c)); };
-    if (type == DataType::phase) {
-        u.resize(static_cast<std::size_t>(N));
-        const double x0 = at(0);
-        const double slope = (at(N - 1) - x0) / static_cast<double>(N - 1);
-        for (Eigen::Index k = 0; k < N; ++k)
-            u[static_cast<std::size_t>(k)] = ((at(k) - x0) - slope * static_cast<double>(k)) * rate;
+    const bool phase = type == DataType::phase;
+    u.resize(static_cast<std::size_t>(phase ? N : N + 1));
+    Eigen::Map<Eigen::VectorXd> v(u.data() + (phase ? 0 : 1), N);
+    v = data.col(c).template cast<double>();  // the one pass over the (possibly strided) input
+    if (!v.allFinite()) throw_first_non_finite(data, c);
+    if (phase) {
+        const double x0 = v[0];
+        const double slope = (v[N - 1] - x0) / static_cast<double>(N - 1);
+        v = ((v.array() - x0) - slope * Eigen::ArrayXd::LinSpaced(N, 0.0, static_cast<double>(N - 1))) * rate;
         return;
     }
     const double scale = type == DataType::increment ? rate : 1.0;
-    // mean rate, pairwise-accurate enough via Kahan summation
-    double s = 0.0, comp = 0.0;
-    for (Eigen::Index i = 0; i < N; ++i) {
-        const double y = at(i) - comp;
-        const double t = s + y;
-        comp = (t - s) - y;
-        s = t;
-    }
-    const double mean = s / static_cast<double>(N);
-    u.resize(static_cast<std::size_t>(N + 1));
+    // The mean to the precision of the data: a vectorised pairwise-style sum, then one correction pass.
+    double mean = v.mean();
+    mean += (v.array() - mean).mean();
+    v = (v.array() - mean) * scale;
     u[0] = 0.0;
-    s = 0.0;
-    comp = 0.0;
-    for (Eigen::Index i = 0; i < N; ++i) {
-        const double y = (at(i) - mean) * scale - comp;
-        const double t = s + y;
-        comp = (t - s) - y;
-        s = t;
-        u[static_cast<std::size_t>(i + 1)] = s;
-    }
+    compensated_prefix_sum(v.data(), N);
 }
 
 inline double statistic_value(Statistic st, const std::vector<double>& u, std::int64_t m, std::int64_t n,
@@ -205,7 +243,6 @@ AllanResult deviation(Statistic s, const Eigen::MatrixBase<Derived>& data, doubl
     const std::int64_t need = detail::min_samples(s, type);
     ALLANINS_CHECK(N >= need, name(s), " needs at least ", need, " ", detail::data_type_name(type),
                    " samples, got ", N);
-    detail::check_finite(data);
 
     const double tau0 = 1.0 / rate;
     const std::int64_t nx = type == DataType::phase ? N : N + 1;
@@ -231,8 +268,24 @@ AllanResult deviation(Statistic s, const Eigen::MatrixBase<Derived>& data, doubl
     }
 
     std::vector<double> u;
+    std::vector<double> sums(static_cast<std::size_t>(M));
     for (Eigen::Index c = 0; c < data.cols(); ++c) {
         detail::to_phase(data, c, type, rate, u);
+        if (s == Statistic::oadev || s == Statistic::ohdev) {
+            // all averaging factors in one cache-blocked sweep
+            const int order = s == Statistic::oadev ? 2 : 3;
+            if (order == 2)
+                detail::overlapping_sums<2>(u.data(), nx, r.m, sums.data());
+            else
+                detail::overlapping_sums<3>(u.data(), nx, r.m, sums.data());
+            const double norm = order == 2 ? 2.0 : 6.0;
+            for (Eigen::Index k = 0; k < M; ++k) {
+                const double md = static_cast<double>(r.m[static_cast<std::size_t>(k)]);
+                r.dev(k, c) = std::sqrt(sums[static_cast<std::size_t>(k)] /
+                                        (norm * md * md * static_cast<double>(r.n(k, c))));
+            }
+            continue;
+        }
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(dynamic, 1)
 #endif

@@ -212,7 +212,7 @@ TEST_P(EveryStatistic, MultiChannelEqualsChannelByChannel) {
         const Eigen::VectorXd col = y.col(c);
         const auto one = allanins::deviation(GetParam(), col, 10.0, DataType::rate, TauSpec::per_decade(5));
         ASSERT_EQ(one.dev.rows(), all.dev.rows());
-        for (Eigen::Index k = 0; k < one.dev.rows(); ++k) EXPECT_DOUBLE_EQ(all.dev(k, c), one.dev(k, 0));
+        for (Eigen::Index k = 0; k < one.dev.rows(); ++k) EXPECT_NEAR(all.dev(k, c), one.dev(k, 0), 1e-13 * one.dev(k, 0));
     }
 }
 

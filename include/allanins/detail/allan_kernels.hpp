@@ -6,7 +6,13 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
+#include <vector>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 namespace allanins::detail {
 
@@ -58,6 +64,104 @@ inline double sum_sq_mod(const double* u, Index nx, Index m) {
         acc += s * s;
     }
     return acc;
+}
+
+/// Adds to out[g], for the G averaging factors m[g], the sum over i < len of the squared @p Order-th
+/// difference (u[i+2m] - 2u[i+m] + u[i], or u[i+3m] - 3u[i+2m] + 3u[i+m] - u[i]). The G factors share
+/// the loads of u[i], and each keeps two SIMD accumulators (Eigen's packet primitives), so the loop is
+/// bound by loads from cache rather than by the latency of one running sum.
+template <int Order, int G>
+void add_group_sums(const double* u, Index len, const std::int64_t* m, double* out) {
+    using namespace Eigen::internal;
+    using Packet = typename packet_traits<double>::type;
+    constexpr Index W = static_cast<Index>(sizeof(Packet) / sizeof(double));
+    Packet acc0[G], acc1[G];
+    for (int g = 0; g < G; ++g) acc0[g] = acc1[g] = pset1<Packet>(0.0);
+    const Packet two = pset1<Packet>(2.0), three = pset1<Packet>(3.0);
+    auto diff = [&](const double* p, Index mm, Packet a) {
+        if constexpr (Order == 2) {
+            return padd(psub(ploadu<Packet>(p + 2 * mm), pmul(two, ploadu<Packet>(p + mm))), a);
+        } else {
+            const Packet outer = psub(ploadu<Packet>(p + 3 * mm), a);
+            const Packet inner = psub(ploadu<Packet>(p + 2 * mm), ploadu<Packet>(p + mm));
+            return psub(outer, pmul(three, inner));
+        }
+    };
+    Index i = 0;
+    for (; i + 2 * W <= len; i += 2 * W) {
+        const Packet a0 = ploadu<Packet>(u + i), a1 = ploadu<Packet>(u + i + W);
+        for (int g = 0; g < G; ++g) {
+            const Index mm = static_cast<Index>(m[g]);
+            const Packet d0 = diff(u + i, mm, a0), d1 = diff(u + i + W, mm, a1);
+            acc0[g] = pmadd(d0, d0, acc0[g]);
+            acc1[g] = pmadd(d1, d1, acc1[g]);
+        }
+    }
+    for (int g = 0; g < G; ++g) {
+        double s = predux(padd(acc0[g], acc1[g]));
+        const Index mm = static_cast<Index>(m[g]);
+        for (Index j = i; j < len; ++j) {
+            const double d = Order == 2 ? u[j + 2 * mm] - 2.0 * u[j + mm] + u[j]
+                                        : u[j + 3 * mm] - 3.0 * (u[j + 2 * mm] - u[j + mm]) - u[j];
+            s += d * d;
+        }
+        out[g] += s;
+    }
+}
+
+/// Overlapping sums of squares of the @p Order-th difference (2: Allan, 3: Hadamard) for every
+/// averaging factor of @p ms (ascending), into @p sums. The record is walked in blocks of i, and within
+/// a block every m in turn, four at a time: the block's own samples stay in L1, and the samples at
+/// i + m and i + 2m of neighbouring m overlap, so a dense grid reads the record from cache rather than
+/// from memory. Blocks are shared between threads; each thread's partial sums are added in thread
+/// order, so the result is the same from run to run for a given thread count.
+template <int Order>
+void overlapping_sums(const double* u, Index nx, const std::vector<std::int64_t>& ms, double* sums) {
+    static_assert(Order == 2 || Order == 3, "second or third differences");
+    constexpr int G = 4;
+    constexpr Index B = 16384;
+    const auto K = static_cast<Index>(ms.size());
+    std::fill(sums, sums + K, 0.0);
+    if (K == 0) return;
+    auto terms = [&](Index k) { return nx - Order * static_cast<Index>(ms[static_cast<std::size_t>(k)]); };
+    const Index blocks = (terms(0) + B - 1) / B;
+    int threads = 1;
+#if defined(_OPENMP)
+    threads = std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(blocks)));
+#endif
+    std::vector<double> partial(static_cast<std::size_t>(threads) * static_cast<std::size_t>(K), 0.0);
+#if defined(_OPENMP)
+#pragma omp parallel num_threads(threads)
+#endif
+    {
+        int t = 0;
+#if defined(_OPENMP)
+        t = omp_get_thread_num();
+#endif
+        double* mine = partial.data() + static_cast<std::size_t>(t) * static_cast<std::size_t>(K);
+#if defined(_OPENMP)
+#pragma omp for schedule(dynamic, 1)
+#endif
+        for (Index b = 0; b < blocks; ++b) {
+            const Index i0 = b * B;
+            Index k = 0;
+            // groups of G: all G run over the shortest length among them, the longer ones finish alone
+            for (; k + G <= K && terms(k + G - 1) > i0; k += G) {
+                const Index len = std::min(B, terms(k + G - 1) - i0);
+                add_group_sums<Order, G>(u + i0, len, &ms[static_cast<std::size_t>(k)], mine + k);
+                for (int g = 0; g < G - 1; ++g) {
+                    const Index own = std::min(B, terms(k + g) - i0);
+                    if (own > len)
+                        add_group_sums<Order, 1>(u + i0 + len, own - len, &ms[static_cast<std::size_t>(k + g)],
+                                                 mine + k + g);
+                }
+            }
+            for (; k < K && terms(k) > i0; ++k)
+                add_group_sums<Order, 1>(u + i0, std::min(B, terms(k) - i0), &ms[static_cast<std::size_t>(k)], mine + k);
+        }
+    }
+    for (int t = 0; t < threads; ++t)
+        for (Index k = 0; k < K; ++k) sums[k] += partial[static_cast<std::size_t>(t) * static_cast<std::size_t>(K) + k];
 }
 
 }  // namespace allanins::detail

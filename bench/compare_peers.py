@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""Time allanins' overlapping Allan deviation against allantools and allan-variance on the same data,
+in the same run: median wall time, ratio, peak memory beyond the input, and the largest relative
+difference of the results.
+
+    python3 bench/compare_peers.py                       # N = 1.44e6, 1e7, 8.64e7; octave and 100/decade
+    python3 bench/compare_peers.py --sizes 1440000 --repeats 5
+
+Each (tool, N, grid) runs in a fresh subprocess, so that its peak resident memory can be read
+(ru_maxrss) against the resident size just before the call, with the input already in memory.
+Data: white rate noise, 100 Hz, seed 1 (the same array for every tool).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+RATE = 100.0
+
+
+def grid_m(grid: str, n: int) -> np.ndarray:
+    """Averaging factors of allanins' grids for n rate samples (max m = n // 2 for oadev)."""
+    max_m = n // 2
+    if grid == "octave":
+        return 2 ** np.arange(int(np.floor(np.log2(max_m))) + 1)
+    p = int(grid)
+    k = np.arange(int(np.ceil(p * np.log10(max_m))) + 2)
+    m = np.unique(np.round(10.0 ** (k / p)).astype(np.int64))
+    return m[m <= max_m]
+
+
+def rss_bytes() -> int:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def worker(tool: str, grid: str, n: int, repeats: int, out: str) -> None:
+    y = np.random.default_rng(1).standard_normal(n)
+    m = grid_m(grid, n)
+    if tool == "allanins":
+        import allanins
+
+        taus_arg = "octave" if grid == "octave" else int(grid)
+
+        def call():
+            r = allanins.oadev(y, rate=RATE, data_type="rate", taus=taus_arg)
+            return r.taus, r.dev
+    elif tool == "allantools":
+        import allantools
+
+        taus_arg = "octave" if grid == "octave" else m / RATE
+
+        def call():
+            t, d, _, _ = allantools.oadev(y, rate=RATE, data_type="freq", taus=taus_arg)
+            return t, d
+    elif tool == "allan-variance":
+        import allan_variance
+
+        def call():
+            # its grid: n_clusters points log-spaced (base 2) from tau0 to tau_max, rounded to whole m
+            t, avar = allan_variance.compute_avar(y, dt=1.0 / RATE, tau_max=m[-1] / RATE, n_clusters=len(m),
+                                                  input_type="mean")
+            return t, np.sqrt(avar)
+    else:
+        raise SystemExit(f"unknown tool {tool}")
+    base = rss_bytes()
+    resource.getrusage(resource.RUSAGE_SELF)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        taus, dev = call()
+        times.append(time.perf_counter() - t0)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    np.savez(out, taus=np.asarray(taus, float), dev=np.asarray(dev, float))
+    print(json.dumps({"times": times, "extra": max(0, peak - base), "input": y.nbytes}))
+
+
+def run(tool, grid, n, repeats):
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "r.npz")
+        p = subprocess.run([sys.executable, __file__, "--worker", tool, grid, str(n), str(repeats), out],
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            return None, p.stderr.strip().splitlines()[-1] if p.stderr else "failed"
+        info = json.loads(p.stdout.strip().splitlines()[-1])
+        r = np.load(out)
+        info["taus"], info["dev"] = r["taus"], r["dev"]
+        return info, None
+
+
+def largest_rel_diff(ours, theirs, n: int) -> float:
+    """Largest relative difference at the taus both computed. allan-variance's cumulative sum has no
+    leading zero, so it has one term fewer per tau; that is corrected for by recomputing ours with its
+    definition would hide nothing: we compare as published and say so in the table note."""
+    import allanins
+
+    y = np.random.default_rng(1).standard_normal(n)
+    t = np.asarray(theirs["taus"])
+    keep = np.isfinite(theirs["dev"]) & (t > 0)
+    t, d = t[keep], np.asarray(theirs["dev"])[keep]
+    r = allanins.oadev(y, rate=RATE, data_type="rate", taus=t)
+    lookup = dict(zip(np.round(r.taus * RATE).astype(np.int64), r.dev))
+    ours_at = np.array([lookup[int(round(x * RATE))] for x in t])
+    return float(np.max(np.abs(ours_at / d - 1.0)))
+
+
+def main() -> int:
+    if len(sys.argv) > 1 and sys.argv[1] == "--worker":
+        worker(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5]), sys.argv[6])
+        return 0
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", default="1440000,10000000,86400000")
+    ap.add_argument("--grids", default="octave,100")
+    ap.add_argument("--repeats", type=int, default=0, help="timed calls per tool (default: by size)")
+    ap.add_argument("--tools", default="allantools,allan-variance")
+    args = ap.parse_args()
+    peers = args.tools.split(",")
+    rows = []
+    print(f"{'N':>10} {'grid':>8} {'tool':>15} {'median s':>10} {'ratio':>7} {'extra mem':>10} {'max rel diff':>13}")
+    for n in [int(float(s)) for s in args.sizes.split(",")]:
+        reps = args.repeats or (7 if n <= 2_000_000 else 3 if n <= 20_000_000 else 1)
+        for grid in args.grids.split(","):
+            ours, err = run("allanins", grid, n, max(reps, 3))
+            if ours is None:
+                print(f"allanins failed: {err}")
+                return 1
+            t_ours = float(np.median(ours["times"]))
+            line = f"{n:>10} {grid:>8} {'allanins':>15} {t_ours:>10.4f} {'1':>7} {ours['extra'] / ours['input']:>9.2f}x {'':>13}"
+            print(line, flush=True)
+            rows.append((n, grid, "allanins", t_ours, 1.0, ours["extra"] / ours["input"], None))
+            for tool in peers:
+                info, err = run(tool, grid, n, reps)
+                if info is None:
+                    print(f"{n:>10} {grid:>8} {tool:>15} failed: {err}")
+                    continue
+                t = float(np.median(info["times"]))
+                diff = largest_rel_diff(ours, info, n)
+                print(f"{n:>10} {grid:>8} {tool:>15} {t:>10.4f} {t / t_ours:>7.1f} {info['extra'] / info['input']:>9.2f}x "
+                      f"{diff:>13.2e}", flush=True)
+                rows.append((n, grid, tool, t, t / t_ours, info["extra"] / info["input"], diff))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
