@@ -10,7 +10,8 @@
 ///   * by the lag-1 autocorrelation method of Riley and Greenhall ("Power law noise identification
 ///     using the lag 1 autocorrelation", EFTF 2004) when the phase decimated by m has at least
 ///     30 points: remove a quadratic from the decimated phase, difference it until rho = r1/(1+r1)
-///     < 0.25 (at most 2 times for the Allan family, 3 for the Hadamard), alpha = 2 - 2d - round(2 rho);
+///     < 0.25 (at most 2 times for the Allan family, 3 for the Hadamard), alpha = 2 - 2d - round(2 rho)
+///     (on at most the first 131072 decimated points, detail::kAcfMaxPoints);
 ///   * otherwise by the B1 ratio (Barnes 1969; SP 1065 section 5.6.2: classical over Allan variance of
 ///     the non-overlapping averages at tau, compared with its theoretical value for each mu, decided at
 ///     geometric means; for the overlapping statistics the denominator is the overlapping Allan
@@ -87,52 +88,60 @@ inline void chi2_interval(double dev, double edf, double cl, double& lo, double&
 
 namespace detail {
 
+/// The lag-1 ACF identification reads at most this many decimated points (the first ones): its
+/// statistical error there, about 1/sqrt(n) = 0.003 in r1, is far below the decision steps of 0.25 in
+/// rho, and it keeps the identification of a long record cheaper than the deviation itself.
+constexpr std::size_t kAcfMaxPoints = std::size_t(1) << 17;
+
 /// Lag-1 autocorrelation of x (Riley & Greenhall 2004, eq. 2).
 inline double lag1_acf(const std::vector<double>& x) {
-    const std::size_t n = x.size();
-    double mu = 0.0;
-    for (double v : x) mu += v;
-    mu /= static_cast<double>(n);
-    double num = 0.0, den = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const double a = x[i] - mu;
-        den += a * a;
-        if (i + 1 < n) num += a * (x[i + 1] - mu);
-    }
+    const auto n = static_cast<Eigen::Index>(x.size());
+    if (n < 2) return 0.0;
+    Eigen::Map<const Eigen::ArrayXd> v(x.data(), n);
+    const Eigen::ArrayXd a = v - v.mean();
+    const double den = a.square().sum();
+    const double num = (a.head(n - 1) * a.tail(n - 1)).sum();
     return den > 0.0 ? num / den : 0.0;
 }
 
-/// Removes the least-squares quadratic in the index from x.
+/// Removes the least-squares quadratic in the index from x (normal equations on t in [-1, 1]).
 inline void remove_quadratic(std::vector<double>& x) {
     const auto n = static_cast<Eigen::Index>(x.size());
     if (n < 3) return;
-    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    const double half = 0.5 * static_cast<double>(n - 1);
+    const double half = 0.5 * static_cast<double>(n - 1), inv = 1.0 / half;
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, b0 = 0, b1 = 0, b2 = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
-        const double t = (static_cast<double>(i) - half) / std::max(half, 1.0);
-        const Eigen::Vector3d p(1.0, t, t * t);
-        A += p * p.transpose();
-        b += p * x[static_cast<std::size_t>(i)];
+        const double t = (static_cast<double>(i) - half) * inv, t2 = t * t, v = x[static_cast<std::size_t>(i)];
+        s0 += 1.0;
+        s1 += t;
+        s2 += t2;
+        s3 += t2 * t;
+        s4 += t2 * t2;
+        b0 += v;
+        b1 += v * t;
+        b2 += v * t2;
     }
-    const Eigen::Vector3d c = A.ldlt().solve(b);
+    Eigen::Matrix3d A;
+    A << s0, s1, s2, s1, s2, s3, s2, s3, s4;
+    const Eigen::Vector3d c = A.ldlt().solve(Eigen::Vector3d(b0, b1, b2));
     for (Eigen::Index i = 0; i < n; ++i) {
-        const double t = (static_cast<double>(i) - half) / std::max(half, 1.0);
-        x[static_cast<std::size_t>(i)] -= c[0] + c[1] * t + c[2] * t * t;
+        const double t = (static_cast<double>(i) - half) * inv;
+        x[static_cast<std::size_t>(i)] -= c[0] + t * (c[1] + t * c[2]);
     }
 }
 
 /// Lag-1 ACF noise identification of phase decimated by m (see the design note).
 inline int noise_id_acf(const std::vector<double>& u, std::int64_t m, int dmax) {
-    std::vector<double> x;
-    x.reserve(u.size() / static_cast<std::size_t>(m) + 1);
-    for (std::size_t i = 0; i < u.size(); i += static_cast<std::size_t>(m)) x.push_back(u[i]);
+    const std::size_t n_dec = (u.size() + static_cast<std::size_t>(m) - 1) / static_cast<std::size_t>(m);
+    std::vector<double> x(std::min(n_dec, kAcfMaxPoints));
+    for (std::size_t i = 0, j = 0; j < x.size(); i += static_cast<std::size_t>(m), ++j) x[j] = u[i];
     remove_quadratic(x);
     for (int d = 0;; ++d) {
         const double r1 = lag1_acf(x);
         const double rho = r1 / (1.0 + r1);
         if (rho < 0.25 || d >= dmax) return 2 - 2 * d - static_cast<int>(std::lround(2.0 * rho));
-        for (std::size_t i = 0; i + 1 < x.size(); ++i) x[i] = x[i + 1] - x[i];
+        const std::size_t n = x.size();
+        for (std::size_t i = 0; i + 1 < n; ++i) x[i] = x[i + 1] - x[i];
         x.pop_back();
     }
 }
@@ -145,7 +154,8 @@ inline double b1_theory(double N, int mu) {
 
 /// B1-ratio noise identification (with R(n) for phase noise) at averaging factor m; returns
 /// `fallback` when there are fewer than 3 averages.
-inline int noise_id_b1(const std::vector<double>& u, std::int64_t m, int fallback, bool overlapping) {
+inline int noise_id_b1(const std::vector<double>& u, std::int64_t m, int fallback, bool overlapping,
+                       double ovar_hint = -1.0) {
     const auto nx = static_cast<std::int64_t>(u.size());
     const std::int64_t nb = (nx - 1) / m;
     if (nb < 3) return fallback;
@@ -170,7 +180,9 @@ inline int noise_id_b1(const std::vector<double>& u, std::int64_t m, int fallbac
     avar /= 2.0 * static_cast<double>(nb - 1);
     const double md = static_cast<double>(m);
     const std::int64_t n_mod = nx - 3 * m + 1, n_al = nx - 2 * m;
-    const double ovar = n_al >= 1 ? sum_sq_diff2(u.data(), n_al, m, 1) / (2.0 * md * md * static_cast<double>(n_al)) : 0.0;
+    const double ovar = ovar_hint >= 0.0 ? ovar_hint
+                        : n_al >= 1 ? sum_sq_diff2(u.data(), n_al, m, 1) / (2.0 * md * md * static_cast<double>(n_al))
+                                    : 0.0;
     if (overlapping && ovar > 0.0) avar = ovar;
     if (!(avar > 0.0)) return fallback;
     const double b1 = var / avar;
@@ -203,10 +215,13 @@ inline int noise_id_b1(const std::vector<double>& u, std::int64_t m, int fallbac
 /// @brief Identifies the power-law noise type alpha (S_y ~ f^alpha) of normalised phase @p u at
 /// averaging factor @p m for statistic @p s (see the design note). @p fallback is used where the data
 /// are too short for any method (fewer than 3 averages).
-inline int identify_noise(const std::vector<double>& u, std::int64_t m, Statistic s, int fallback = 0) {
+/// @p oavar, when >= 0, is the overlapping Allan variance of @p u at @p m (saves a pass over the data).
+inline int identify_noise(const std::vector<double>& u, std::int64_t m, Statistic s, int fallback = 0,
+                          double oavar = -1.0) {
     const auto nx = static_cast<std::int64_t>(u.size());
     const std::int64_t n_dec = (nx + m - 1) / m;
-    const int a = n_dec >= 30 ? detail::noise_id_acf(u, m, difference_order(s)) : detail::noise_id_b1(u, m, fallback, s != Statistic::adev && s != Statistic::hdev);
+    const int a = n_dec >= 30 ? detail::noise_id_acf(u, m, difference_order(s))
+                              : detail::noise_id_b1(u, m, fallback, s != Statistic::adev && s != Statistic::hdev, oavar);
     if (a == fallback) return fallback;
     return std::clamp(a, min_alpha(s), 2);
 }
@@ -266,7 +281,8 @@ ConfidenceResult confidence(const AllanResult& r, const Eigen::MatrixBase<Derive
         for (Eigen::Index k = 0; k < M; ++k) {
             const std::int64_t m = r.m[static_cast<std::size_t>(k)];
             // -100 marks "too short": resolved below from the previous tau
-            alpha(k, c) = identify_noise(u, m, r.statistic, -100);
+            const double hint = r.statistic == Statistic::oadev ? r.dev(k, c) * r.dev(k, c) : -1.0;
+            alpha(k, c) = identify_noise(u, m, r.statistic, -100, hint);
         }
         int prev = 0;
         for (Eigen::Index k = 0; k < M; ++k) {
