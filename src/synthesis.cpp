@@ -5,6 +5,9 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <exception>
+#include <memory>
+#include <thread>
 #include <vector>
 
 #include "allanins/spectral.hpp"
@@ -12,8 +15,6 @@
 
 namespace allanins {
 namespace {
-
-constexpr double kTwoPi = 6.28318530717958647692;
 
 std::uint64_t splitmix64(std::uint64_t& x) {
     std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
@@ -41,22 +42,66 @@ public:
     }
     /// Uniform on the open interval (0, 1), 53-bit resolution.
     double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
-    /// Fills out[0..n) with independent standard normals (Box-Muller, both outputs used).
+    /// One standard normal: the 128-layer ziggurat of Marsaglia and Tsang (2000) in Doornik's (2005)
+    /// form, with the layer index and the abscissa drawn from disjoint bits of one 64-bit output.
+    double normal();
+    /// Fills out[0..n) with independent standard normals.
     void normals(double* out, std::size_t n) {
-        std::size_t i = 0;
-        for (; i + 1 < n; i += 2) {
-            const double r = std::sqrt(-2.0 * std::log(uniform()));
-            const double a = kTwoPi * uniform();
-            out[i] = r * std::cos(a);
-            out[i + 1] = r * std::sin(a);
-        }
-        if (i < n) out[i] = std::sqrt(-2.0 * std::log(uniform())) * std::cos(kTwoPi * uniform());
+        for (std::size_t i = 0; i < n; ++i) out[i] = normal();
     }
 
 private:
     static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
     std::uint64_t s_[4];
 };
+
+// Ziggurat tables: x[0] is the base strip's pseudo-width V / f(R), x[1] = R, x[128] = 0;
+// ratio[i] = x[i+1] / x[i] is the probability of the fast path in layer i.
+struct ZigguratTables {
+    static constexpr int kLayers = 128;
+    static constexpr double kR = 3.442619855899;             // start of the tail
+    static constexpr double kV = 9.91256303526217e-3;        // area of each layer
+    double x[kLayers + 1];
+    double ratio[kLayers];
+    ZigguratTables() {
+        double f = std::exp(-0.5 * kR * kR);
+        x[0] = kV / f;
+        x[1] = kR;
+        x[kLayers] = 0.0;
+        for (int i = 2; i < kLayers; ++i) {
+            x[i] = std::sqrt(-2.0 * std::log(kV / x[i - 1] + f));
+            f = std::exp(-0.5 * x[i] * x[i]);
+        }
+        for (int i = 0; i < kLayers; ++i) ratio[i] = x[i + 1] / x[i];
+    }
+};
+
+const ZigguratTables& zig() {
+    static const ZigguratTables t;
+    return t;
+}
+
+double Rng::normal() {
+    const ZigguratTables& t = zig();
+    for (;;) {
+        const std::uint64_t bits = next();
+        const int i = static_cast<int>(bits & 0x7F);
+        const double u = 2.0 * ((static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53) - 1.0;  // (-1, 1)
+        if (std::abs(u) < t.ratio[i]) return u * t.x[i];
+        if (i == 0) {  // the tail beyond R (Marsaglia 1964)
+            double xt, yt;
+            do {
+                xt = std::log(uniform()) / ZigguratTables::kR;
+                yt = std::log(uniform());
+            } while (-2.0 * yt < xt * xt);
+            return u < 0.0 ? xt - ZigguratTables::kR : ZigguratTables::kR - xt;
+        }
+        const double x = u * t.x[i];
+        const double f0 = std::exp(-0.5 * (t.x[i] * t.x[i] - x * x));
+        const double f1 = std::exp(-0.5 * (t.x[i + 1] * t.x[i + 1] - x * x));
+        if (f1 + uniform() * (f0 - f1) < 1.0) return x;
+    }
+}
 
 enum class Term : std::uint64_t { Q = 1, N = 2, B = 3, K = 4 };
 
@@ -98,16 +143,26 @@ public:
         for (std::size_t i = 0; i < spectrum_.size(); ++i) spectrum_[i] *= inv_m;
     }
 
+    // Per-thread FFT buffers of the filter's size.
+    struct Work {
+        detail::fftw::Buffer<double> x;
+        detail::fftw::Buffer<std::complex<double>> X;
+    };
+    Work make_work() const {
+        return Work{detail::fftw::Buffer<double>(static_cast<std::size_t>(m_)),
+                    detail::fftw::Buffer<std::complex<double>>(static_cast<std::size_t>(m_) / 2 + 1)};
+    }
+
     // y[0..n) += B * (h * w)[0..n) for white w from rng.
-    void add(double B, Rng& rng, double* y) const {
+    void add(double B, Rng& rng, Work& work, double* y) const {
         const std::size_t m = static_cast<std::size_t>(m_);
-        detail::fftw::Buffer<double> x(m);
-        detail::fftw::Buffer<std::complex<double>> X(m / 2 + 1);
-        rng.normals(x.data(), static_cast<std::size_t>(n_));
-        std::fill(x.data() + n_, x.data() + m, 0.0);
-        fwd_->execute_r2c(x.data(), X.data());
-        for (std::size_t i = 0; i < X.size(); ++i) X[i] *= spectrum_[i];
-        inv_->execute_c2r(X.data(), x.data());
+        double* x = work.x.data();
+        std::complex<double>* X = work.X.data();
+        rng.normals(x, static_cast<std::size_t>(n_));
+        std::fill(x + n_, x + m, 0.0);
+        fwd_->execute_r2c(x, X);
+        for (std::size_t i = 0; i < work.X.size(); ++i) X[i] *= spectrum_[i];
+        inv_->execute_c2r(X, x);
         for (Eigen::Index k = 0; k < n_; ++k) y[k] += B * x[k];
     }
 
@@ -120,7 +175,8 @@ private:
 
 // One channel into y[0..n), zeroed by the caller.
 void synthesize_channel(Eigen::Index n, double tau0, const NoiseSpec& s, std::uint64_t seed, Eigen::Index channel,
-                        const FlickerFilter* flicker, std::vector<double>& scratch, double* y) {
+                        const FlickerFilter* flicker, FlickerFilter::Work* fwork, std::vector<double>& scratch,
+                        double* y) {
     const std::size_t un = static_cast<std::size_t>(n);
     if (s.N > 0.0) {
         Rng rng(stream_seed(seed, channel, Term::N));
@@ -160,7 +216,7 @@ void synthesize_channel(Eigen::Index n, double tau0, const NoiseSpec& s, std::ui
     }
     if (s.B > 0.0) {
         Rng rng(stream_seed(seed, channel, Term::B));
-        flicker->add(s.B, rng, y);
+        flicker->add(s.B, rng, *fwork, y);
     }
     if (s.R != 0.0) {
         for (std::size_t k = 0; k < un; ++k) y[k] += s.R * (static_cast<double>(k) + 0.5) * tau0;
@@ -187,15 +243,50 @@ void synthesize_strided(double* out, Eigen::Index rs, Eigen::Index cs, Eigen::In
                        " samples needs an FFT beyond FFTW's int sizes (n <= about 1e9)");
         flicker = std::make_unique<FlickerFilter>(n, static_cast<int>(m));
     }
-    std::vector<double> y(static_cast<std::size_t>(n));
-    std::vector<double> scratch(std::max<std::size_t>(static_cast<std::size_t>(n), 2));
     const double scale = (output == SynthesisOutput::increment) ? tau0 : 1.0;
-    for (std::size_t c = 0; c < channels.size(); ++c) {
-        std::fill(y.begin(), y.end(), 0.0);
-        synthesize_channel(n, tau0, channels[c], seed, static_cast<Eigen::Index>(c), flicker.get(), scratch, y.data());
-        double* col = out + static_cast<Eigen::Index>(c) * cs;
-        for (Eigen::Index k = 0; k < n; ++k) col[k * rs] = scale * y[static_cast<std::size_t>(k)];
+    const std::size_t C = channels.size();
+
+    // Channel t, t + T, t + 2T, ... on thread t; every channel has its own streams, so the record does
+    // not depend on T.
+    const auto worker = [&](std::size_t t, std::size_t T) {
+        std::vector<double> y(static_cast<std::size_t>(n));
+        std::vector<double> scratch(std::max<std::size_t>(static_cast<std::size_t>(n), 2));
+        FlickerFilter::Work fwork;
+        for (std::size_t c = t; c < C; c += T) {
+            if (channels[c].B > 0.0 && fwork.x.size() == 0) fwork = flicker->make_work();
+            std::fill(y.begin(), y.end(), 0.0);
+            synthesize_channel(n, tau0, channels[c], seed, static_cast<Eigen::Index>(c), flicker.get(), &fwork,
+                               scratch, y.data());
+            double* col = out + static_cast<Eigen::Index>(c) * cs;
+            for (Eigen::Index k = 0; k < n; ++k) col[k * rs] = scale * y[static_cast<std::size_t>(k)];
+        }
+    };
+
+    const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t T = std::min({C, hw, std::size_t(64)});
+    if (T <= 1 || n < 4096) {
+        worker(0, 1);
+        return;
     }
+    std::vector<std::exception_ptr> errors(T);
+    std::vector<std::thread> threads;
+    threads.reserve(T - 1);
+    for (std::size_t t = 1; t < T; ++t)
+        threads.emplace_back([&, t] {
+            try {
+                worker(t, T);
+            } catch (...) {
+                errors[t] = std::current_exception();
+            }
+        });
+    try {
+        worker(0, T);
+    } catch (...) {
+        errors[0] = std::current_exception();
+    }
+    for (auto& th : threads) th.join();
+    for (auto& e : errors)
+        if (e) std::rethrow_exception(e);
 }
 
 }  // namespace

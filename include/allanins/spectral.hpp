@@ -30,8 +30,10 @@
 ///     Allan variance exactly R^2 tau^2 / 2. R may be negative (the sign is the trend's direction).
 /// Each term of each channel draws from its own random stream, derived from (seed, channel, term):
 /// a record is a pure function of the seed, a channel does not change when channels are added,
-/// and adding a term does not change the others. The generator is xoshiro256++ with Box-Muller
-/// normals, so records do not depend on the standard library's distributions.
+/// and adding a term does not change the others. The generator is xoshiro256++ (Blackman and Vigna)
+/// with ziggurat normals (Marsaglia and Tsang 2000, in Doornik's 2005 form), so records do not depend
+/// on the standard library's distributions. Channels are synthesized in parallel threads (one per
+/// hardware thread, at most one per channel); the result does not depend on the thread count.
 ///
 /// PSD. Welch's averaged periodogram (Welch 1967) with a periodic Hann window, 50 % overlap,
 /// per-segment mean removal by default, one-sided and scaled as a density (units^2/Hz): the sum of

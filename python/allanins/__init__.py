@@ -10,3 +10,14 @@ __all__ = [
     "__version__",
     "AllanResult", "deviation", "oadev", "adev", "mdev", "tdev", "hdev", "ohdev",
 ]
+
+from . import _core as _core_module
+
+if hasattr(_core_module, "synthesize"):  # built with FFTW: the compiled spectral part
+    from .spectral import (B_from_psd, K_from_psd, N_from_psd, PsdResult, psd, psd_level_flicker,
+                           psd_level_quantization, psd_level_rrw, psd_level_white, psd_model, synthesize)
+
+    __all__ += [
+        "synthesize", "psd", "PsdResult", "psd_model", "psd_level_white", "psd_level_flicker", "psd_level_rrw",
+        "psd_level_quantization", "N_from_psd", "B_from_psd", "K_from_psd",
+    ]

@@ -12,4 +12,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("__version__") = ALLANINS_VERSION_STRING;
     py::register_exception<allanins::invalid_argument>(m, "InvalidArgument", PyExc_ValueError);
     allanins::python::bind_allan(m);
+#ifdef ALLANINS_HAVE_SPECTRAL
+    allanins::python::bind_spectral(m);
+#endif
 }

@@ -139,14 +139,16 @@ TEST(SynthSlope, FlickerIsFlatAtTheFloor) {
     }
 }
 
-TEST(SynthSlope, FlickerFloorDoesNotDependOnTheRate) {
+TEST(SynthSlope, FlickerDoesNotDependOnTheRate) {
+    // The discrete 1/f process has two-sided PSD B^2 tau0 / (2 sin(pi f tau0)) ~ B^2 / (2 pi f) at any
+    // tau0: the same seed gives the same rate samples at 10 Hz and at 1 kHz, on the floor in both.
     NoiseSpec s;
     s.B = 1e-4;
-    for (double rate : {10.0, 1000.0}) {
-        const Curve c = oadev_curve(allanins::synthesize(1 << 19, rate, s, 7), rate);
-        const double t0 = 1.0 / rate;
-        for (double m : {16.0, 256.0, 4096.0}) EXPECT_NEAR(dev_at(c, m * t0) / (kFlickerFloor * s.B), 1.0, 0.12) << rate << " " << m;
-    }
+    const Eigen::VectorXd a = allanins::synthesize(1 << 19, 10.0, s, 7);
+    const Eigen::VectorXd b = allanins::synthesize(1 << 19, 1000.0, s, 7);
+    EXPECT_TRUE((a.array() == b.array()).all());
+    const Curve c = oadev_curve(b, 1000.0);
+    for (double m : {16.0, 256.0, 2048.0}) EXPECT_NEAR(dev_at(c, m / 1000.0) / (kFlickerFloor * s.B), 1.0, 0.12) << m;
 }
 
 TEST(SynthSlope, SmallTauExcessOfDiscreteFlickerIsAsDocumented) {
@@ -259,6 +261,21 @@ TEST(SynthDeterminism, WhiteNoiseSamplesAreGaussian) {
     EXPECT_NEAR(m, 0.0, 5.0 / std::sqrt(double(y.size())));
     EXPECT_NEAR(var, 1.0, 0.01);
     EXPECT_NEAR(kurt, 3.0, 0.05);
+}
+
+TEST(SynthDeterminism, WhiteNoiseHasTheNormalDistributionIncludingTails) {
+    // The ziggurat's layers and tail: the empirical CDF at z = -4 .. 4 against Phi(z), within five
+    // binomial standard errors, over 2^22 samples.
+    NoiseSpec s;
+    s.N = 1.0;
+    const Eigen::VectorXd y = allanins::synthesize(1 << 22, 1.0, s, 17);
+    const double n = static_cast<double>(y.size());
+    for (double z = -4.0; z <= 4.0; z += 0.25) {
+        const double p = 0.5 * std::erfc(-z / std::sqrt(2.0));
+        const double count = static_cast<double>((y.array() <= z).count());
+        EXPECT_NEAR(count / n, p, 5.0 * std::sqrt(p * (1 - p) / n) + 1e-7) << "z = " << z;
+    }
+    EXPECT_GT((y.array().abs() > 4.5).count(), 0);  // the tail beyond the base strip (R = 3.44) is reached
 }
 
 // ---- bad input ------------------------------------------------------------------------------------

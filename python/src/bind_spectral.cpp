@@ -1,0 +1,101 @@
+// Bindings of the compiled spectral part (spectral.hpp): noise synthesis and the Welch PSD. The Python
+// layer (allanins/spectral.py) broadcasts and checks the arguments; this layer writes the synthesized
+// record straight into a C-ordered numpy array and reads C-ordered float64 / float32 data in place.
+// Compiled only when the allanins::spectral target exists (FFTW found), like the call in module.cpp.
+#ifdef ALLANINS_HAVE_SPECTRAL
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "allanins/spectral.hpp"
+#include "bind_common.hpp"
+
+namespace py = pybind11;
+
+namespace allanins::python {
+namespace {
+
+SynthesisOutput parse_output(const std::string& s) {
+    if (s == "rate") return SynthesisOutput::rate;
+    if (s == "increment") return SynthesisOutput::increment;
+    detail::throw_invalid("data_type must be 'rate' or 'increment', got '", s, "'");
+}
+
+Detrend parse_detrend(const std::string& s) {
+    if (s == "none") return Detrend::none;
+    if (s == "mean") return Detrend::mean;
+    if (s == "linear") return Detrend::linear;
+    detail::throw_invalid("detrend must be 'none', 'mean' or 'linear', got '", s, "'");
+}
+
+// coeffs: C x 5, columns Q, N, B, K, R.
+py::array_t<double> synthesize_py(Eigen::Index n, double rate, const Eigen::Ref<const RowMatrix<double>>& coeffs,
+                                  std::uint64_t seed, const std::string& data_type) {
+    ALLANINS_CHECK(coeffs.cols() == 5, "coefficients must be C x 5 (Q, N, B, K, R), got ", coeffs.rows(), " x ",
+                   coeffs.cols());
+    ALLANINS_CHECK(n >= 2, "synthesize needs n >= 2 samples, got ", n);
+    const SynthesisOutput out_type = parse_output(data_type);
+    std::vector<NoiseSpec> specs(static_cast<std::size_t>(coeffs.rows()));
+    for (Eigen::Index c = 0; c < coeffs.rows(); ++c) {
+        auto& s = specs[static_cast<std::size_t>(c)];
+        s.Q = coeffs(c, 0), s.N = coeffs(c, 1), s.B = coeffs(c, 2), s.K = coeffs(c, 3), s.R = coeffs(c, 4);
+    }
+    py::array_t<double, py::array::c_style> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(specs.size())});
+    Eigen::Map<RowMatrix<double>> view(out.mutable_data(), n, static_cast<Eigen::Index>(specs.size()));
+    {
+        py::gil_scoped_release release;
+        synthesize_into(view, rate, specs, seed, out_type);
+    }
+    return out;
+}
+
+template <typename Scalar>
+py::tuple psd_py(const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate, Eigen::Index segment_length,
+                 double overlap, const std::string& detrend) {
+    WelchOptions opt;
+    opt.segment_length = segment_length;
+    opt.overlap = overlap;
+    opt.detrend = parse_detrend(detrend);
+    PsdResult r;
+    {
+        py::gil_scoped_release release;
+        r = welch_psd(data, rate, opt);
+    }
+    return py::make_tuple(r.freq, r.psd, r.segment_length, r.segments, r.resolution_hz, r.enbw_hz);
+}
+
+}  // namespace
+
+void bind_spectral(py::module_& m) {
+    m.def("synthesize", &synthesize_py, py::arg("n"), py::arg("rate"), py::arg("coeffs"), py::arg("seed"),
+          py::arg("data_type"),
+          "synthesize(n, rate, coeffs, seed, data_type) -> ndarray (n, C)\n\n"
+          "Low-level entry point; use allanins.synthesize(). coeffs is C x 5 (Q, N, B, K, R), SI.");
+    const char* psd_doc =
+        "welch_psd(data, rate, segment_length, overlap, detrend) -> (freq, psd, L, segments, resolution, enbw)\n\n"
+        "Low-level entry point; use allanins.psd(). data is a C-ordered N x C array; segment_length 0 = auto.";
+    m.def("welch_psd", &psd_py<double>, py::arg("data").noconvert(), py::arg("rate"), py::arg("segment_length"),
+          py::arg("overlap"), py::arg("detrend"), psd_doc);
+    m.def("welch_psd", &psd_py<float>, py::arg("data").noconvert(), py::arg("rate"), py::arg("segment_length"),
+          py::arg("overlap"), py::arg("detrend"), psd_doc);
+
+    // The level relations, element-wise over numpy arrays (one implementation: spectral.hpp).
+    m.def("psd_level_white", py::vectorize(&psd_level_white), py::arg("N"),
+          "One-sided PSD of white rate noise: 2 N^2, units^2/Hz.");
+    m.def("psd_level_flicker", py::vectorize(&psd_level_flicker), py::arg("B"), py::arg("f"),
+          "One-sided PSD of flicker rate noise at f (Hz): B^2 / (pi f).");
+    m.def("psd_level_rrw", py::vectorize(&psd_level_rrw), py::arg("K"), py::arg("f"),
+          "One-sided PSD of rate random walk at f (Hz): K^2 / (2 pi^2 f^2).");
+    m.def("psd_level_quantization", py::vectorize(&psd_level_quantization), py::arg("Q"), py::arg("f"),
+          py::arg("rate"), "One-sided PSD of quantization at f (Hz): 8 Q^2 rate sin^2(pi f / rate).");
+    m.def("N_from_psd", py::vectorize(&N_from_psd), py::arg("S"), "N = sqrt(S / 2).");
+    m.def("B_from_psd", py::vectorize(&B_from_psd), py::arg("S"), py::arg("f"), "B = sqrt(pi f S).");
+    m.def("K_from_psd", py::vectorize(&K_from_psd), py::arg("S"), py::arg("f"), "K = pi f sqrt(2 S).");
+}
+
+}  // namespace allanins::python
+#endif  // ALLANINS_HAVE_SPECTRAL
