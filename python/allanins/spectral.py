@@ -30,6 +30,7 @@ from numbers import Integral, Real
 from typing import Iterator, Optional
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import _core
 
@@ -55,8 +56,9 @@ def _coefficient(name: str, value) -> np.ndarray:
     return np.atleast_1d(a)
 
 
-def synthesize(n: int, rate: float, *, Q=0.0, N=0.0, B=0.0, K=0.0, R=0.0,
-               seed: Optional[int] = None, data_type: str = "rate") -> np.ndarray:
+def synthesize(n: int, rate: float, *, Q: ArrayLike = 0.0, N: ArrayLike = 0.0, B: ArrayLike = 0.0,
+               K: ArrayLike = 0.0, R: ArrayLike = 0.0, seed: Optional[int] = None,
+               data_type: str = "rate") -> np.ndarray:
     """Synthesize IMU noise with given Allan-model coefficients.
 
     Parameters
@@ -163,7 +165,7 @@ class PsdResult:
         return iter((self.freq, self.psd))
 
 
-def psd(data, rate: float, *, segment_length: Optional[int] = None, overlap: float = 0.5,
+def psd(data: ArrayLike, rate: float, *, segment_length: Optional[int] = None, overlap: float = 0.5,
         detrend: str = "mean") -> PsdResult:
     """Welch power spectral density of each channel.
 
@@ -227,43 +229,44 @@ def psd(data, rate: float, *, segment_length: Optional[int] = None, overlap: flo
                      resolution=float(resolution), enbw=float(enbw))
 
 
-def psd_level_white(N):
+def psd_level_white(N: ArrayLike) -> np.ndarray:
     """One-sided PSD level of white rate noise, 2 N^2 (units^2/Hz); N in unit/sqrt(s). Element-wise."""
     return _core.psd_level_white(N)
 
 
-def psd_level_flicker(B, f):
+def psd_level_flicker(B: ArrayLike, f: ArrayLike) -> np.ndarray:
     """One-sided PSD of flicker noise (bias instability B, unit/s) at f (Hz): B^2 / (pi f). Element-wise."""
     return _core.psd_level_flicker(B, f)
 
 
-def psd_level_rrw(K, f):
+def psd_level_rrw(K: ArrayLike, f: ArrayLike) -> np.ndarray:
     """One-sided PSD of rate random walk (K, unit/s/sqrt(s)) at f (Hz): K^2 / (2 pi^2 f^2). Element-wise."""
     return _core.psd_level_rrw(K, f)
 
 
-def psd_level_quantization(Q, f, rate):
+def psd_level_quantization(Q: ArrayLike, f: ArrayLike, rate: ArrayLike) -> np.ndarray:
     """One-sided PSD of quantization Q (unit) at f (Hz) for a record at rate (Hz), as synthesized:
     8 Q^2 rate sin^2(pi f / rate), about 2 (2 pi f)^2 Q^2 / rate well below Nyquist. Element-wise."""
     return _core.psd_level_quantization(Q, f, rate)
 
 
-def N_from_psd(S):
+def N_from_psd(S: ArrayLike) -> np.ndarray:
     """White rate noise N = sqrt(S / 2) from a one-sided white PSD level S (units^2/Hz). Element-wise."""
     return _core.N_from_psd(S)
 
 
-def B_from_psd(S, f):
+def B_from_psd(S: ArrayLike, f: ArrayLike) -> np.ndarray:
     """Bias instability B = sqrt(pi f S) from a one-sided 1/f PSD level S at f (Hz). Element-wise."""
     return _core.B_from_psd(S, f)
 
 
-def K_from_psd(S, f):
+def K_from_psd(S: ArrayLike, f: ArrayLike) -> np.ndarray:
     """Rate random walk K = pi f sqrt(2 S) from a one-sided 1/f^2 PSD level S at f (Hz). Element-wise."""
     return _core.K_from_psd(S, f)
 
 
-def psd_model(f, rate: float, *, Q=0.0, N=0.0, B=0.0, K=0.0):
+def psd_model(f: ArrayLike, rate: float, *, Q: float = 0.0, N: float = 0.0, B: float = 0.0,
+              K: float = 0.0) -> np.ndarray:
     """The one-sided PSD model of the Q, N, B, K terms at f (Hz), units^2/Hz.
 
     Parameters
