@@ -388,6 +388,14 @@ struct Propagation {
 
 namespace detail {
 
+/// Keeps Scalar out of template argument deduction (so Eigen::Ref parameters accept plain matrices).
+template <typename S>
+struct ins_type_identity {
+    using type = S;
+};
+template <typename S>
+using ins_nd = typename ins_type_identity<S>::type;
+
 template <typename Scalar>
 using ins_vec3 = Eigen::Matrix<Scalar, 3, 1>;
 template <typename Scalar>
@@ -1021,7 +1029,7 @@ struct ErrorBudget {
 template <typename Scalar>
 ErrorBudget<Scalar> error_budget(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& sensor,
                                  const PropagationOptions<Scalar>& opt, PropagationMode mode,
-                                 const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& times) {
+                                 const Eigen::Ref<const Eigen::Matrix<detail::ins_nd<Scalar>, Eigen::Dynamic, 1>>& times) {
     ALLANINS_CHECK(times.size() > 0, "error_budget: need at least one time");
     for (Eigen::Index i = 0; i < times.size(); ++i)
         ALLANINS_CHECK(std::isfinite(times(i)) && times(i) >= Scalar(0) && times(i) <= opt.t_end * (Scalar(1) + Scalar(1e-9)),
@@ -1074,9 +1082,9 @@ struct ErrorAllowance {
 /// negative or all-zero weights, or as error_budget.
 template <typename Scalar>
 ErrorAllowance<Scalar> error_allowance(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& sensor,
-                                       const PropagationOptions<Scalar>& opt, PropagationMode mode, Scalar T,
-                                       Scalar limit,
-                                       const Eigen::Matrix<Scalar, 3, 1>& weights = Eigen::Matrix<Scalar, 3, 1>::Ones()) {
+                                       const PropagationOptions<Scalar>& opt, PropagationMode mode, detail::ins_nd<Scalar> T,
+                                       detail::ins_nd<Scalar> limit,
+                                       const Eigen::Matrix<detail::ins_nd<Scalar>, 3, 1>& weights = Eigen::Matrix<detail::ins_nd<Scalar>, 3, 1>::Ones()) {
     ALLANINS_CHECK(std::isfinite(limit) && limit > Scalar(0), "error_allowance: limit must be finite and > 0 m, got ", limit);
     ALLANINS_CHECK(std::isfinite(T) && T > Scalar(0), "error_allowance: time T must be finite and > 0 s, got ", T);
     ALLANINS_CHECK(weights.allFinite() && (weights.array() >= Scalar(0)).all() && weights.sum() > Scalar(0),
@@ -1135,8 +1143,8 @@ ErrorAllowance<Scalar> error_allowance(const Trajectory<Scalar>& traj, const Sen
 /// @throws allanins::invalid_argument for wrong shapes or non-finite increments, or as propagate.
 template <typename Scalar, typename Observer>
 void propagate_increments(const Trajectory<Scalar>& traj, const PropagationOptions<Scalar>& opt,
-                          const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor>>& dtheta_b,
-                          const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 3, Eigen::RowMajor>>& dv_b,
+                          const Eigen::Ref<const Eigen::Matrix<detail::ins_nd<Scalar>, Eigen::Dynamic, 3, Eigen::RowMajor>>& dtheta_b,
+                          const Eigen::Ref<const Eigen::Matrix<detail::ins_nd<Scalar>, Eigen::Dynamic, 3, Eigen::RowMajor>>& dv_b,
                           Observer&& observer) {
     detail::ins_check_inputs(traj, SensorErrors<Scalar>{}, opt);
     const std::size_t n = opt.steps();
@@ -1200,7 +1208,7 @@ struct MonteCarloResult {
 template <typename Scalar>
 MonteCarloResult<Scalar> monte_carlo(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& sensor,
                                      const PropagationOptions<Scalar>& opt, std::size_t n_runs, std::uint64_t seed,
-                                     const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& times) {
+                                     const Eigen::Ref<const Eigen::Matrix<detail::ins_nd<Scalar>, Eigen::Dynamic, 1>>& times) {
     detail::ins_check_inputs(traj, sensor, opt);
     ALLANINS_CHECK(n_runs >= 2, "monte_carlo: need at least 2 runs, got ", n_runs);
     ALLANINS_CHECK(times.size() > 0, "monte_carlo: need at least one output time");
