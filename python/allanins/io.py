@@ -1,0 +1,837 @@
+"""Reading IMU recordings: CSV with a header, .npy / .npz, ROS 1 and ROS 2 bags (sensor_msgs/Imu).
+
+Every reader returns an :class:`ImuRecord` in SI units (gyro rad/s or rad per tick, accelerometer
+m/s^2 or m/s per tick), with its timestamps when the file has them. :func:`check_timing` measures the
+timestamps (nominal period, jitter, gaps, dropped samples) and :func:`contiguous_segments` cuts the
+record where samples are missing.
+
+Units are written as expressions over rad, deg, arcmin, arcsec, m, g (standard gravity), mg, ug, s,
+ms, us, min, h, Hz, with ``/``, ``*``, ``^`` and ``sqrt()``: ``deg/s``, ``rad/s``, ``deg/h``, ``m/s^2``,
+``g``, ``mg`` (rates), ``deg``, ``rad``, ``m/s`` (increments per tick). A rate unit implies
+``kind="rate"``, an angle or a velocity implies ``kind="increment"``.
+
+Design note on gaps. A gap is a step longer than ``gap_factor`` (default 1.5) nominal periods; the
+number of samples it lost is round(step / period) - 1. Jitter is the spread of the steps that are
+not gaps, relative to the period. Non-increasing times are an error, never silently sorted.
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import warnings
+from dataclasses import dataclass, field
+from typing import List, Optional, Sequence, Tuple
+
+import numpy as np
+
+__all__ = ["ImuRecord", "Timing", "parse_unit", "unit_to_si", "read_csv", "read_npy", "read_npz", "read_rosbag",
+           "load", "check_timing", "contiguous_segments", "oadev_segments", "GYRO_RATE", "GYRO_INCREMENT", "ACCEL_RATE",
+           "ACCEL_INCREMENT"]
+
+_G0 = 9.80665
+_DEG = math.pi / 180.0
+
+# Base dimensions: (angle, length, time). An SI unit is a factor and a dimension vector.
+_BASE = {
+    "rad": (1.0, (1, 0, 0)), "mrad": (1e-3, (1, 0, 0)), "urad": (1e-6, (1, 0, 0)),
+    "deg": (_DEG, (1, 0, 0)), "arcmin": (_DEG / 60.0, (1, 0, 0)), "arcsec": (_DEG / 3600.0, (1, 0, 0)),
+    "m": (1.0, (0, 1, 0)), "mm": (1e-3, (0, 1, 0)), "km": (1e3, (0, 1, 0)),
+    "g": (_G0, (0, 1, -2)), "mg": (1e-3 * _G0, (0, 1, -2)), "ug": (1e-6 * _G0, (0, 1, -2)),
+    "s": (1.0, (0, 0, 1)), "sec": (1.0, (0, 0, 1)), "ms": (1e-3, (0, 0, 1)), "us": (1e-6, (0, 0, 1)),
+    "ns": (1e-9, (0, 0, 1)), "min": (60.0, (0, 0, 1)), "h": (3600.0, (0, 0, 1)), "hr": (3600.0, (0, 0, 1)),
+    "Hz": (1.0, (0, 0, -1)), "hz": (1.0, (0, 0, -1)),
+    "1": (1.0, (0, 0, 0)), "ppm": (1e-6, (0, 0, 0)), "%": (1e-2, (0, 0, 0)),
+}
+_TOKEN = re.compile(r"\s*(sqrt|\(|\)|\*|/|\^|-?\d+(?:\.\d+)?|[A-Za-z%]+)")
+
+GYRO_RATE = (1, 0, -1)        #: rad/s
+GYRO_INCREMENT = (1, 0, 0)    #: rad per tick
+ACCEL_RATE = (0, 1, -2)       #: m/s^2
+ACCEL_INCREMENT = (0, 1, -1)  #: m/s per tick
+
+
+def parse_unit(text: str) -> Tuple[float, Tuple[float, float, float]]:
+    """The SI factor and the (angle, length, time) dimensions of a unit expression.
+
+    ``parse_unit("deg/sqrt(h)")`` is (pi/180/60, (1, 0, -0.5)). Raises ValueError naming the unit for
+    anything it does not know.
+    """
+    if not isinstance(text, str) or not text.strip():
+        raise ValueError(f"unknown unit {text!r}")
+    s = text.strip().replace("\u00b2", "^2").replace("\u00b5", "u").replace("\u03bc", "u").replace("\u221a", "sqrt")
+    s = s.replace("**", "^")
+    tokens, pos = [], 0
+    while pos < len(s):
+        mt = _TOKEN.match(s, pos)
+        if not mt or mt.end() == pos:
+            raise ValueError(f"unknown unit {text!r}")
+        tokens.append(mt.group(1))
+        pos = mt.end()
+    it = {"i": 0}
+
+    def peek():
+        return tokens[it["i"]] if it["i"] < len(tokens) else None
+
+    def take():
+        t = peek()
+        it["i"] += 1
+        return t
+
+    def power(f, d, p):
+        return f ** p, tuple(x * p for x in d)
+
+    def atom():
+        t = take()
+        if t is None:
+            raise ValueError(f"unknown unit {text!r}")
+        if t == "sqrt":
+            if take() != "(":
+                raise ValueError(f"unknown unit {text!r}: sqrt needs parentheses")
+            f, d = expr()
+            if take() != ")":
+                raise ValueError(f"unknown unit {text!r}: unbalanced parentheses")
+            f, d = power(f, d, 0.5)
+        elif t == "(":
+            f, d = expr()
+            if take() != ")":
+                raise ValueError(f"unknown unit {text!r}: unbalanced parentheses")
+        elif t in _BASE:
+            f, d = _BASE[t]
+        else:
+            raise ValueError(f"unknown unit {text!r} (no unit {t!r})")
+        if peek() == "^":
+            take()
+            e = take()
+            try:
+                p = float(e)
+            except (TypeError, ValueError):
+                raise ValueError(f"unknown unit {text!r}: bad exponent {e!r}") from None
+            f, d = power(f, d, p)
+        return f, d
+
+    def expr():
+        f, d = atom()
+        while peek() in ("*", "/"):
+            op = take()
+            f2, d2 = atom()
+            if op == "*":
+                f, d = f * f2, tuple(a + b for a, b in zip(d, d2))
+            else:
+                f, d = f / f2, tuple(a - b for a, b in zip(d, d2))
+        return f, d
+
+    f, d = expr()
+    if it["i"] != len(tokens):
+        raise ValueError(f"unknown unit {text!r}")
+    return f, tuple(float(x) for x in d)
+
+
+def _dims_text(d) -> str:
+    names = ("rad", "m", "s")
+    parts = [f"{n}^{x:g}" if x != 1 else n for n, x in zip(names, d) if x != 0]
+    return " ".join(parts) or "dimensionless"
+
+
+def unit_to_si(unit: str, expected, what: str) -> float:
+    """SI factor of ``unit``, checked against one or more expected dimension vectors.
+
+    Raises ValueError (``what`` names the quantity) when the unit is unknown or of another kind.
+    """
+    f, d = parse_unit(unit)
+    options = [expected] if isinstance(expected[0], (int, float)) else list(expected)
+    for e in options:
+        if all(abs(a - b) < 1e-12 for a, b in zip(d, e)):
+            return f
+    raise ValueError(f"unit {unit!r} of {what} has dimensions {_dims_text(d)}, expected "
+                     + " or ".join(_dims_text(e) for e in options))
+
+
+def _data_unit(unit: str, sensor: str) -> Tuple[float, str]:
+    """(SI factor, kind) of a gyro or accelerometer data unit."""
+    rate, inc = (GYRO_RATE, GYRO_INCREMENT) if sensor == "gyro" else (ACCEL_RATE, ACCEL_INCREMENT)
+    f, d = parse_unit(unit)
+    if all(abs(a - b) < 1e-12 for a, b in zip(d, rate)):
+        return f, "rate"
+    if all(abs(a - b) < 1e-12 for a, b in zip(d, inc)):
+        return f, "increment"
+    hint = "deg/s, rad/s, deg/h (rates) or deg, rad (increments)" if sensor == "gyro" else \
+        "m/s^2, g, mg (rates) or m/s (increments)"
+    raise ValueError(f"unit {unit!r} is not a {sensor} unit: use {hint}")
+
+
+@dataclass
+class ImuRecord:
+    """A recording in SI units.
+
+    Attributes
+    ----------
+    gyro, accel : ndarray (n, k) or None
+        Gyro (rad/s, or rad per tick) and accelerometer (m/s^2, or m/s per tick) channels.
+    kind : {"rate", "increment"}
+    t : ndarray (n,) or None
+        Timestamps, s since the first sample.
+    rate : float or None
+        Nominal sample rate, Hz, when the user gave it.
+    gyro_names, accel_names : list of str
+        Channel names as in the file.
+    source : str
+        What was read (file, topic).
+    topic : str or None
+        ROS topic of a bag.
+    """
+
+    gyro: Optional[np.ndarray]
+    accel: Optional[np.ndarray]
+    kind: str
+    t: Optional[np.ndarray] = None
+    rate: Optional[float] = None
+    gyro_names: List[str] = field(default_factory=list)
+    accel_names: List[str] = field(default_factory=list)
+    source: str = ""
+    topic: Optional[str] = None
+    notes: List[str] = field(default_factory=list)
+
+    @property
+    def n(self) -> int:
+        for a in (self.gyro, self.accel):
+            if a is not None:
+                return int(a.shape[0])
+        return 0
+
+    def channels(self) -> Tuple[np.ndarray, List[str], List[str]]:
+        """(n x C data: accelerometers then gyros, channel names, sensor of each channel)."""
+        cols, names, sensors = [], [], []
+        if self.accel is not None:
+            cols.append(self.accel)
+            names += self.accel_names
+            sensors += ["accel"] * self.accel.shape[1]
+        if self.gyro is not None:
+            cols.append(self.gyro)
+            names += self.gyro_names
+            sensors += ["gyro"] * self.gyro.shape[1]
+        return np.ascontiguousarray(np.hstack(cols)), names, sensors
+
+
+_TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
+
+
+def _scale_time(t: np.ndarray, unit: str, rate: Optional[float], header_unit: Optional[str]) -> Tuple[np.ndarray, str]:
+    if unit != "auto":
+        if unit not in _TIME_UNITS:
+            raise ValueError(f"unknown time unit {unit!r}: use s, ms, us, ns or auto")
+        return t * _TIME_UNITS[unit], unit
+    if header_unit in _TIME_UNITS:
+        return t * _TIME_UNITS[header_unit], header_unit
+    d = np.diff(t)
+    d = d[d > 0]
+    if d.size == 0:
+        return t, "s"
+    step = float(np.median(d))
+    if rate:
+        best = min(_TIME_UNITS, key=lambda u: abs(math.log(step * _TIME_UNITS[u] * rate)))
+    else:
+        best = "s" if step < 1.0 else "ms" if step < 1e3 else "us" if step < 1e6 else "ns"
+    return t * _TIME_UNITS[best], best
+
+
+def _split_names(spec) -> Optional[List[str]]:
+    if spec is None:
+        return None
+    if isinstance(spec, str):
+        names = [x.strip() for x in spec.split(",")]
+    else:
+        names = [str(x).strip() for x in spec]
+    names = [x for x in names if x]
+    if not names:
+        raise ValueError("an empty column list")
+    if len(names) > 3:
+        raise ValueError(f"at most 3 columns per sensor, got {len(names)}: {', '.join(names)}")
+    return names
+
+
+_AUTO = {
+    "gyro": [("gx", "gy", "gz"), ("gyro_x", "gyro_y", "gyro_z"), ("wx", "wy", "wz"), ("w_x", "w_y", "w_z"),
+             ("w_rs_s_x", "w_rs_s_y", "w_rs_s_z"), ("omega_x", "omega_y", "omega_z"),
+             ("angular_velocity_x", "angular_velocity_y", "angular_velocity_z"), ("dthx", "dthy", "dthz")],
+    "accel": [("ax", "ay", "az"), ("acc_x", "acc_y", "acc_z"), ("accel_x", "accel_y", "accel_z"),
+              ("a_rs_s_x", "a_rs_s_y", "a_rs_s_z"), ("linear_acceleration_x", "linear_acceleration_y",
+                                                     "linear_acceleration_z"), ("dvx", "dvy", "dvz")],
+    "time": [("t",), ("time",), ("timestamp",), ("stamp",), ("time_s",), ("t_s",)],
+}
+
+
+def _clean(name: str) -> Tuple[str, Optional[str]]:
+    """Column name without quotes and a trailing bracketed unit, and that unit ('#timestamp [ns]')."""
+    n = name.strip().strip('"').strip("'").strip()
+    unit = None
+    mt = re.match(r"^(.*?)\s*[\[(]([^\])]*)[\])]\s*$", n)
+    if mt:
+        n, unit = mt.group(1).strip(), mt.group(2).strip()
+    return n, unit
+
+
+def _find(header: List[str], names: List[str], what: str, path: str) -> List[int]:
+    low = [h.lower() for h in header]
+    idx = []
+    for nm in names:
+        if nm in header:
+            idx.append(header.index(nm))
+        elif nm.lower() in low:
+            idx.append(low.index(nm.lower()))
+        elif re.fullmatch(r"\d+", nm) and int(nm) < len(header):
+            idx.append(int(nm))
+        else:
+            raise ValueError(f"{path}: no column {nm!r} for {what}; the columns are: {', '.join(header)}")
+    return idx
+
+
+def _auto(header: List[str], what: str) -> Optional[List[str]]:
+    low = [h.lower() for h in header]
+    for cand in _AUTO[what]:
+        if all(c in low for c in cand):
+            return [header[low.index(c)] for c in cand]
+    return None
+
+
+def read_csv(path: str, *, gyro=None, accel=None, time=None, gyro_unit: Optional[str] = None,
+             accel_unit: Optional[str] = None, kind: Optional[str] = None, rate: Optional[float] = None,
+             time_unit: str = "auto") -> ImuRecord:
+    """Read a delimited text file with one header row (comma, semicolon, tab or spaces).
+
+    Parameters
+    ----------
+    path : str
+    gyro, accel : "gx,gy,gz" or list of column names (or 0-based indices), optional
+        Default: recognised names (gx/gy/gz, gyro_x..., EuRoC's w_RS_S_x..., ax/ay/az, acc_x...).
+    time : column name, optional
+        Timestamps (default: a column named t, time or timestamp if there is one).
+    gyro_unit, accel_unit : str
+        Units of the gyro and accelerometer columns (required for each sensor read, unless the header
+        gives them in brackets, as EuRoC's ``w_RS_S_x [rad s^-1]``).
+    kind : {"rate", "increment"}, optional
+        Implied by the units; when given it must agree with them.
+    rate : float, optional
+        Nominal sample rate, Hz (needed without a time column).
+    time_unit : {"auto", "s", "ms", "us", "ns"}
+    """
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    with open(path, "r", encoding="utf-8-sig", errors="replace") as fh:
+        header_line, skip = None, 0
+        for line in fh:
+            skip += 1
+            if line.strip() and not (line.lstrip().startswith("#") and _looks_numeric(line.lstrip("# \t"))):
+                header_line = line.strip()
+                break
+    if header_line is None:
+        raise ValueError(f"{path}: the file is empty")
+    if header_line.startswith("#"):
+        header_line = header_line.lstrip("#").strip()
+    delim = next((d for d in (",", ";", "\t") if d in header_line), None)
+    raw_names = header_line.split(delim) if delim else header_line.split()
+    cleaned = [_clean(h) for h in raw_names]
+    header = [c[0] for c in cleaned]
+    header_units = {c[0]: c[1] for c in cleaned}
+    if _looks_numeric(header_line):
+        raise ValueError(f"{path}: the first line has no column names (a header row is required)")
+    gnames, anames, tname = _split_names(gyro), _split_names(accel), time
+    if gnames is None and anames is None:
+        gnames, anames = _auto(header, "gyro"), _auto(header, "accel")
+        if gnames is None and anames is None:
+            raise ValueError(f"{path}: choose the columns with --gyro and/or --accel; the columns are: "
+                             f"{', '.join(header)}")
+    if tname is None:
+        t_auto = _auto(header, "time")
+        tname = t_auto[0] if t_auto else None
+    gi = _find(header, gnames, "the gyros", path) if gnames else []
+    ai = _find(header, anames, "the accelerometers", path) if anames else []
+    ti = _find(header, [tname], "the time", path)[0] if tname else None
+    cols = gi + ai + ([ti] if ti is not None else [])
+    try:
+        with warnings.catch_warnings():  # an empty body is reported below, not as numpy's warning
+            warnings.simplefilter("ignore", UserWarning)
+            data = np.loadtxt(path, delimiter=delim, skiprows=skip, usecols=cols, ndmin=2, comments="#",
+                              dtype=np.float64)
+        t_long = None
+        if ti is not None and data.shape[0] > 0:
+            # Epoch timestamps in ns (1.4e18) lose 256 ns in float64: read the column in extended
+            # precision and keep times relative to the first sample.
+            t_long = np.loadtxt(path, delimiter=delim, skiprows=skip, usecols=[ti], ndmin=1, comments="#",
+                                dtype=np.longdouble)
+    except ValueError as e:
+        msg = str(e).splitlines()[0] if str(e) else "not numeric"
+        raise ValueError(f"{path}: unreadable data ({msg})") from None
+    if data.shape[0] == 0:
+        raise ValueError(f"{path}: no data rows after the header")
+    bad = ~np.isfinite(data)
+    if bad.any():
+        r, c = np.argwhere(bad)[0]
+        raise ValueError(f"{path}: non-finite value in column {header[cols[c]]!r} at data row {r + 1}")
+
+    def unit_of(idx, given, sensor):
+        if given:
+            return given
+        hu = {_norm_header_unit(header_units[header[i]]) for i in idx}
+        if len(hu) == 1 and None not in hu:
+            return hu.pop()
+        opt = "--gyro-unit" if sensor == "gyro" else "--accel-unit"
+        raise ValueError(f"{path}: give the unit of the {sensor} columns ({opt})")
+
+    g = a = None
+    kinds = []
+    if gi:
+        gu = unit_of(gi, gyro_unit, "gyro")
+        f, k = _data_unit(gu, "gyro")
+        g = np.ascontiguousarray(data[:, :len(gi)] * f)
+        kinds.append(("gyro", gu, k))
+    if ai:
+        au = unit_of(ai, accel_unit, "accel")
+        f, k = _data_unit(au, "accel")
+        a = np.ascontiguousarray(data[:, len(gi):len(gi) + len(ai)] * f)
+        kinds.append(("accel", au, k))
+    kind = _agree_kind(kinds, kind)
+    t = None
+    notes = []
+    if ti is not None:
+        t_raw = np.asarray(t_long - t_long[0], dtype=np.float64)
+        t, tu = _scale_time(t_raw, time_unit, rate, _norm_header_unit(header_units.get(header[ti])))
+        if time_unit == "auto":
+            notes.append(f"time column {header[ti]!r} read in {tu}")
+    return ImuRecord(gyro=g, accel=a, kind=kind, t=t, rate=rate, gyro_names=[header[i] for i in gi],
+                     accel_names=[header[i] for i in ai], source=path, notes=notes)
+
+
+def _norm_header_unit(u: Optional[str]) -> Optional[str]:
+    """EuRoC-style bracket units ('rad s^-1', 'm s^-2') as unit expressions; None if not recognisable."""
+    if not u:
+        return None
+    parts = u.split()
+    if len(parts) > 1:
+        expr = []
+        for p in parts:
+            mt = re.fullmatch(r"([A-Za-z%]+)\^?(-?\d+)?", p)
+            if not mt:
+                return None
+            base, e = mt.group(1), mt.group(2)
+            if e is None:
+                expr.append(("*", base, 1))
+            else:
+                e = int(e)
+                expr.append(("/" if e < 0 else "*", base, abs(e)))
+        s = expr[0][1] + (f"^{expr[0][2]}" if expr[0][2] != 1 else "")
+        if expr[0][0] == "/":
+            s = f"1/{s}"
+        for op, base, e in expr[1:]:
+            s += f"{op}{base}" + (f"^{e}" if e != 1 else "")
+        u = s
+    try:
+        parse_unit(u)
+    except ValueError:
+        return None
+    return u
+
+
+def _looks_numeric(line: str) -> bool:
+    fields = re.split(r"[,;\s]+", line.strip())
+    fields = [f for f in fields if f]
+    if not fields:
+        return False
+    try:
+        [float(f) for f in fields]
+        return True
+    except ValueError:
+        return False
+
+
+def _agree_kind(kinds, kind):
+    found = {k for _s, _u, k in kinds}
+    if len(found) > 1:
+        desc = ", ".join(f"{s} in {u} ({k})" for s, u, k in kinds)
+        raise ValueError(f"the gyro and accelerometer units disagree on rate vs increment: {desc}")
+    implied = found.pop() if found else "rate"
+    if kind is not None:
+        if kind not in ("rate", "increment"):
+            raise ValueError(f"--kind must be 'rate' or 'increment', got {kind!r}")
+        if kind != implied:
+            desc = ", ".join(f"{s} in {u}" for s, u, _k in kinds)
+            raise ValueError(f"--kind {kind} contradicts the units ({desc} are {implied}s)")
+    return implied
+
+
+def _from_array(arr: np.ndarray, path: str, gyro, accel, time, gyro_unit, accel_unit, kind, rate, time_unit,
+                names: Optional[List[str]] = None) -> ImuRecord:
+    arr = np.asarray(arr)
+    if arr.dtype.kind not in "fiu":
+        raise ValueError(f"{path}: the array is not numeric (dtype {arr.dtype})")
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    if arr.ndim != 2:
+        raise ValueError(f"{path}: expected an n x C array, got shape {arr.shape}")
+    if arr.shape[0] == 0:
+        raise ValueError(f"{path}: the array has no rows")
+    C = arr.shape[1]
+    header = names or [str(i) for i in range(C)]
+    gnames, anames = _split_names(gyro), _split_names(accel)
+    if gnames is None and anames is None:
+        if C == 6:
+            anames, gnames = None, None
+            gi, ai, ti = [3, 4, 5], [0, 1, 2], None
+        elif C == 7:
+            gi, ai, ti = [4, 5, 6], [1, 2, 3], 0
+        else:
+            raise ValueError(f"{path}: a {C}-column array: choose columns with --gyro / --accel (0-based "
+                             f"indices) or store 6 columns (ax ay az gx gy gz) or 7 (t ax ay az gx gy gz)")
+        if time is not None:
+            ti = _find(header, [str(time)], "the time", path)[0]
+    else:
+        gi = _find(header, gnames, "the gyros", path) if gnames else []
+        ai = _find(header, anames, "the accelerometers", path) if anames else []
+        ti = _find(header, [str(time)], "the time", path)[0] if time is not None else None
+    data = arr.astype(np.float64, copy=False)
+    cols = gi + ai + ([ti] if ti is not None else [])
+    bad = ~np.isfinite(data[:, cols])
+    if bad.any():
+        r, c = np.argwhere(bad)[0]
+        raise ValueError(f"{path}: non-finite value in column {cols[c]} at row {r}")
+    kinds, g, a = [], None, None
+    if gi:
+        if not gyro_unit:
+            raise ValueError(f"{path}: give the unit of the gyro columns (--gyro-unit)")
+        f, k = _data_unit(gyro_unit, "gyro")
+        g = np.ascontiguousarray(data[:, gi] * f)
+        kinds.append(("gyro", gyro_unit, k))
+    if ai:
+        if not accel_unit:
+            raise ValueError(f"{path}: give the unit of the accelerometer columns (--accel-unit)")
+        f, k = _data_unit(accel_unit, "accel")
+        a = np.ascontiguousarray(data[:, ai] * f)
+        kinds.append(("accel", accel_unit, k))
+    kind = _agree_kind(kinds, kind)
+    t = None
+    if ti is not None:
+        t, _ = _scale_time(data[:, ti] - data[0, ti], time_unit, rate, None)
+    return ImuRecord(gyro=g, accel=a, kind=kind, t=t, rate=rate, gyro_names=[_axis_name("g", header, i) for i in gi],
+                     accel_names=[_axis_name("a", header, i) for i in ai], source=path)
+
+
+def _axis_name(prefix, header, i):
+    h = header[i]
+    return h if not h.isdigit() else f"{prefix}{h}"
+
+
+def read_npy(path: str, **kw) -> ImuRecord:
+    """An n x C array: by default 6 columns ax ay az gx gy gz, or 7 with the time first; otherwise
+    ``gyro`` / ``accel`` / ``time`` name 0-based column indices. Units as :func:`read_csv`."""
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    try:
+        arr = np.load(path, allow_pickle=False)
+    except (ValueError, OSError) as e:
+        raise ValueError(f"{path}: not a readable .npy file ({e})") from None
+    return _from_array(arr, path, kw.get("gyro"), kw.get("accel"), kw.get("time"), kw.get("gyro_unit"),
+                       kw.get("accel_unit"), kw.get("kind"), kw.get("rate"), kw.get("time_unit", "auto"))
+
+
+def read_npz(path: str, **kw) -> ImuRecord:
+    """An .npz archive: arrays named ``gyro`` (n x 3) and/or ``accel`` (n x 3) and optionally ``t`` /
+    ``time``; or, with ``gyro`` / ``accel`` / ``time`` naming arrays of the archive, one 1-D array per
+    channel (``--gyro gx,gy,gz``). Units as :func:`read_csv`."""
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    try:
+        z = np.load(path, allow_pickle=False)
+        arrays = {k: z[k] for k in z.files}
+    except (ValueError, OSError) as e:
+        raise ValueError(f"{path}: not a readable .npz file ({e})") from None
+    gnames, anames = _split_names(kw.get("gyro")), _split_names(kw.get("accel"))
+    time = kw.get("time")
+    if gnames is None and anames is None:
+        blocks, names = [], []
+        for key in ("accel", "gyro"):
+            if key in arrays:
+                b = np.asarray(arrays[key])
+                b = b[:, None] if b.ndim == 1 else b
+                blocks.append((key, b))
+        if not blocks:
+            raise ValueError(f"{path}: no arrays named 'gyro' or 'accel'; the arrays are: {', '.join(arrays)} "
+                             f"(choose them with --gyro / --accel)")
+        tkey = time if time is not None else next((k for k in ("t", "time", "timestamp") if k in arrays), None)
+        if tkey is not None and tkey not in arrays:
+            raise ValueError(f"{path}: no array {tkey!r} for the time; the arrays are: {', '.join(arrays)}")
+        cols, gi, ai = [], [], []
+        for key, b in blocks:
+            for j in range(b.shape[1]):
+                (ai if key == "accel" else gi).append(len(cols))
+                names.append(f"{key[0]}{'xyz'[j] if b.shape[1] <= 3 else j}")
+                cols.append(b[:, j])
+        if tkey is not None:
+            cols.append(np.asarray(arrays[tkey]).ravel())
+            names.append(tkey)
+        lengths = {c.shape[0] for c in cols}
+        if len(lengths) != 1:
+            raise ValueError(f"{path}: arrays of different lengths {sorted(lengths)}")
+        arr = np.column_stack(cols)
+        return _from_array(arr, path, [str(i) for i in gi] or None, [str(i) for i in ai] or None,
+                           str(len(cols) - 1) if tkey is not None else None, kw.get("gyro_unit"),
+                           kw.get("accel_unit"), kw.get("kind"), kw.get("rate"), kw.get("time_unit", "auto"),
+                           names=names)
+    wanted = (gnames or []) + (anames or []) + ([time] if time is not None else [])
+    for w in wanted:
+        if w not in arrays:
+            raise ValueError(f"{path}: no array {w!r}; the arrays are: {', '.join(arrays)}")
+    cols = [np.asarray(arrays[w]).ravel() for w in wanted]
+    if len({c.shape[0] for c in cols}) != 1:
+        raise ValueError(f"{path}: the chosen arrays have different lengths")
+    arr = np.column_stack(cols)
+    ng, na = len(gnames or []), len(anames or [])
+    return _from_array(arr, path, wanted[:ng] or None, wanted[ng:ng + na] or None,
+                       time, kw.get("gyro_unit"), kw.get("accel_unit"), kw.get("kind"), kw.get("rate"),
+                       kw.get("time_unit", "auto"), names=wanted)
+
+
+def read_rosbag(path: str, *, topic: Optional[str] = None, stamp: str = "header", progress=None) -> ImuRecord:
+    """sensor_msgs/Imu messages of a ROS 1 bag (.bag) or a ROS 2 bag (a directory, or its .db3 / .mcap),
+    through the optional ``rosbags`` package (``pip install allanins[ros]``).
+
+    Parameters
+    ----------
+    topic : str, optional
+        The Imu topic; required when the bag has more than one.
+    stamp : {"header", "bag"}
+        Timestamps from the messages' header.stamp (default) or the bag's receive times.
+    """
+    try:
+        from rosbags.highlevel import AnyReader  # optional dependency
+    except ImportError:
+        raise ValueError("reading ROS bags needs the rosbags package: pip install 'allanins[ros]'") from None
+    from pathlib import Path
+
+    p = Path(path)
+    if not p.exists():
+        raise ValueError(f"{path}: no such file or directory")
+    bag_path = p.parent if p.is_file() and p.suffix in (".db3", ".mcap") else p
+    try:
+        reader_cm = AnyReader([bag_path])
+        reader_cm.open()
+    except Exception as e:  # rosbags raises its own exception types
+        raise ValueError(f"{path}: not a readable ROS bag ({e})") from None
+    try:
+        imu = [c for c in reader_cm.connections if c.msgtype in ("sensor_msgs/msg/Imu", "sensor_msgs/Imu")]
+        if not imu:
+            raise ValueError(f"{path}: no sensor_msgs/Imu topic in the bag")
+        topics = sorted({c.topic for c in imu})
+        if topic is None:
+            if len(topics) > 1:
+                raise ValueError(f"{path}: several Imu topics ({', '.join(topics)}): choose one with --topic")
+            topic = topics[0]
+        conns = [c for c in imu if c.topic == topic]
+        if not conns:
+            raise ValueError(f"{path}: no Imu topic {topic!r}; the Imu topics are: {', '.join(topics)}")
+        total = sum(getattr(c, "msgcount", 0) for c in conns) or None
+        t, g, a = [], [], []
+        for i, (conn, ts, raw) in enumerate(reader_cm.messages(connections=conns)):
+            msg = reader_cm.deserialize(raw, conn.msgtype)
+            if stamp == "bag":
+                t.append(ts * 1e-9)
+            else:
+                t.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+            w, f = msg.angular_velocity, msg.linear_acceleration
+            g.append((w.x, w.y, w.z))
+            a.append((f.x, f.y, f.z))
+            if progress is not None and total and i % 2000 == 0:
+                progress(i / total)
+    finally:
+        reader_cm.close()
+    if not t:
+        raise ValueError(f"{path}: the topic {topic} has no messages")
+    return ImuRecord(gyro=np.ascontiguousarray(g, dtype=np.float64), accel=np.ascontiguousarray(a, dtype=np.float64),
+                     kind="rate", t=np.asarray(t, dtype=np.float64), gyro_names=["gx", "gy", "gz"],
+                     accel_names=["ax", "ay", "az"], source=f"{path} {topic}", topic=topic)
+
+
+def load(path: str, **kw) -> ImuRecord:
+    """Read a recording by its extension: .csv / .txt / .tsv / .dat (text with a header), .npy, .npz,
+    .bag (ROS 1), a directory or .db3 / .mcap (ROS 2). Keywords as the readers'."""
+    low = path.lower()
+    if os.path.isdir(path) or low.endswith((".bag", ".db3", ".mcap")):
+        if not os.path.exists(path):
+            raise ValueError(f"{path}: no such file or directory")
+        return read_rosbag(path, topic=kw.get("topic"), progress=kw.get("progress"))
+    if not os.path.exists(path):
+        raise ValueError(f"{path}: no such file")
+    if low.endswith(".npy"):
+        return read_npy(path, **_array_kw(kw))
+    if low.endswith(".npz"):
+        return read_npz(path, **_array_kw(kw))
+    return read_csv(path, **_array_kw(kw))
+
+
+def _array_kw(kw):
+    keys = ("gyro", "accel", "time", "gyro_unit", "accel_unit", "kind", "rate", "time_unit")
+    return {k: kw[k] for k in keys if k in kw and kw[k] is not None}
+
+
+@dataclass
+class Timing:
+    """What the timestamps say.
+
+    Attributes
+    ----------
+    period : float
+        Nominal sample period, s (1 / rate when given, otherwise the median step).
+    rate : float
+        1 / period, Hz.
+    measured_rate : float or None
+        1 / median step, Hz (None without timestamps).
+    jitter_rms, jitter_max : float
+        RMS and largest deviation of the non-gap steps from the period, relative to the period.
+    gaps : list of (index, time_s, step_s, missing)
+        Row index of the sample after each gap, its time, the step and the samples it lost.
+    dropped : int
+        Total samples lost in gaps.
+    duration : float
+        Last minus first time, s.
+    """
+
+    period: float
+    rate: float
+    measured_rate: Optional[float]
+    n: int
+    jitter_rms: float = 0.0
+    jitter_max: float = 0.0
+    gaps: List[Tuple[int, float, float, int]] = field(default_factory=list)
+    dropped: int = 0
+    duration: float = 0.0
+    gap_factor: float = 1.5
+
+    def as_dict(self) -> dict:
+        return {"period_s": self.period, "rate_hz": self.rate, "measured_rate_hz": self.measured_rate,
+                "samples": self.n, "duration_s": self.duration, "jitter_rms_rel": self.jitter_rms,
+                "jitter_max_rel": self.jitter_max, "gap_factor": self.gap_factor, "gap_count": len(self.gaps),
+                "dropped_samples": self.dropped,
+                "gaps": [{"row": i, "t_s": t, "step_s": s, "missing": m} for i, t, s, m in self.gaps[:1000]]}
+
+    def summary(self) -> str:
+        if self.measured_rate is None:
+            return f"{self.n} samples at {self.rate:g} Hz (no timestamps: assumed uniform)"
+        s = (f"{self.n} samples over {self.duration:.6g} s, nominal {self.rate:.6g} Hz (measured {self.measured_rate:.6g} Hz),"
+             f" jitter {100 * self.jitter_rms:.3g} % rms / {100 * self.jitter_max:.3g} % max of the period, ")
+        if self.gaps:
+            i, t, st, m = self.gaps[0]
+            s += (f"{len(self.gaps)} gap(s) with {self.dropped} dropped sample(s), the first before row {i} "
+                  f"(t = {t:.6g} s, step {st:.6g} s)")
+        else:
+            s += "no gaps"
+        return s
+
+
+def check_timing(t: Optional[np.ndarray], n: int, rate: Optional[float] = None, gap_factor: float = 1.5) -> Timing:
+    """Measure timestamps (s): nominal period, jitter, gaps and dropped samples.
+
+    Raises ValueError for non-finite or non-increasing times (with the row), or when neither times nor
+    a rate are given.
+    """
+    if rate is not None and not (math.isfinite(rate) and rate > 0):
+        raise ValueError(f"the rate must be a positive number of Hz, got {rate}")
+    if not gap_factor > 1.0:
+        raise ValueError(f"the gap factor must be > 1, got {gap_factor}")
+    if t is None:
+        if rate is None:
+            raise ValueError("the record has no time column: give the sample rate (--rate HZ) or a time column (--time)")
+        return Timing(period=1.0 / rate, rate=float(rate), measured_rate=None, n=n, duration=(n - 1) / rate,
+                      gap_factor=gap_factor)
+    t = np.asarray(t, dtype=np.float64)
+    if t.size < 2:
+        raise ValueError(f"need at least 2 samples, got {t.size}")
+    if not np.isfinite(t).all():
+        i = int(np.argmin(np.isfinite(t)))
+        raise ValueError(f"time is not finite at row {i}")
+    d = np.diff(t)
+    if (d <= 0).any():
+        i = int(np.argmax(d <= 0)) + 1
+        raise ValueError(f"time is not increasing at row {i} (t = {t[i]!r} after {t[i - 1]!r})")
+    med = float(np.median(d))
+    period = 1.0 / rate if rate else med
+    gap = d > gap_factor * period
+    missing = np.rint(d[gap] / period).astype(np.int64) - 1
+    idx = np.nonzero(gap)[0] + 1
+    ok = d[~gap]
+    rel = (ok - period) / period if ok.size else np.zeros(1)
+    gaps = [(int(i), float(t[i]), float(d[i - 1]), int(max(m, 1))) for i, m in zip(idx, missing)]
+    return Timing(period=period, rate=1.0 / period, measured_rate=1.0 / med, n=int(t.size),
+                  jitter_rms=float(np.sqrt(np.mean(rel ** 2))), jitter_max=float(np.max(np.abs(rel))), gaps=gaps,
+                  dropped=int(sum(g[3] for g in gaps)), duration=float(t[-1] - t[0]), gap_factor=gap_factor)
+
+
+def contiguous_segments(timing: Timing) -> List[Tuple[int, int]]:
+    """(start, stop) row ranges between the gaps, in order (stop exclusive)."""
+    starts = [0] + [g[0] for g in timing.gaps]
+    stops = [g[0] for g in timing.gaps] + [timing.n]
+    return list(zip(starts, stops))
+
+
+def oadev_segments(data: np.ndarray, segments: Sequence[Tuple[int, int]], rate: float, data_type: str,
+                   confidence: float = 0.683, min_length: int = 16):
+    """Overlapping Allan deviation of a record with gaps: each contiguous segment on the octave grid,
+    combined per tau.
+
+    The combined Allan variance at averaging factor m is the term-weighted mean of the segments'
+    variances, sum_i n_i s_i^2 / sum_i n_i: exactly the overlapping estimator with the differences that
+    would straddle a gap left out. The segments are independent, so their equivalent degrees of freedom
+    add; the chi-squared intervals are recomputed from the summed EDF. Segments shorter than
+    ``min_length`` samples are skipped.
+
+    Returns
+    -------
+    (AllanResult, used) : the combined result (``extra["segments"]`` holds the segments used) and the
+    list of (start, stop) ranges that contributed.
+    """
+    from . import _core
+    from .allan import AllanResult, oadev
+
+    data = np.ascontiguousarray(data, dtype=np.float64)
+    if data.ndim == 1:
+        data = data[:, None]
+    used = [(a, b) for a, b in segments if b - a >= min_length]
+    if not used:
+        longest = max((b - a for a, b in segments), default=0)
+        raise ValueError(f"no contiguous segment has {min_length} samples or more (the longest has {longest})")
+    if len(used) == 1:
+        a, b = used[0]
+        r = oadev(data[a:b], rate=rate, data_type=data_type, taus="octave", confidence=confidence)
+        r.extra["segments"] = used
+        return r, used
+    parts = [oadev(data[a:b], rate=rate, data_type=data_type, taus="octave", confidence=confidence) for a, b in used]
+    ms = sorted({int(m) for p in parts for m in p.m})
+    C = data.shape[1]
+    var = np.zeros((len(ms), C))
+    nn = np.zeros((len(ms), C), dtype=np.int64)
+    edf = np.zeros((len(ms), C))
+    alpha = np.zeros((len(ms), C), dtype=np.int64)
+    best_edf = np.full((len(ms), C), -1.0)
+    pos = {m: k for k, m in enumerate(ms)}
+    for p in parts:
+        for j, m in enumerate(p.m):
+            k = pos[int(m)]
+            var[k] += p.n[j] * p.dev[j] ** 2
+            nn[k] += p.n[j]
+            edf[k] += p.edf[j]
+            better = p.edf[j] > best_edf[k]
+            alpha[k] = np.where(better, p.alpha[j], alpha[k])
+            best_edf[k] = np.maximum(best_edf[k], p.edf[j])
+    dev = np.sqrt(var / nn)
+    lo, hi = np.empty_like(dev), np.empty_like(dev)
+    pl, ph = (1.0 + confidence) / 2.0, (1.0 - confidence) / 2.0
+    for k in range(len(ms)):
+        for c in range(C):
+            nu = float(edf[k, c])
+            lo[k, c] = dev[k, c] * math.sqrt(nu / _core.chi2_quantile(pl, nu))
+            hi[k, c] = dev[k, c] * math.sqrt(nu / _core.chi2_quantile(ph, nu))
+    m_arr = np.asarray(ms, dtype=np.int64)
+    n_phase = sum(b - a for a, b in used) + (len(used) if data_type != "phase" else 0)
+    r = AllanResult(statistic="oadev", taus=m_arr / float(rate), dev=dev, n=nn, m=m_arr, rate=float(rate),
+                    data_type=parts[0].data_type, n_phase=int(n_phase), edf=edf, dev_lo=lo, dev_hi=hi, alpha=alpha,
+                    confidence=float(confidence))
+    r.extra["segments"] = used
+    return r, used

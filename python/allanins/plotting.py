@@ -1,0 +1,160 @@
+"""Plots of the study: Allan deviations with their intervals and fitted terms, and the growth of the
+navigation errors. matplotlib is imported inside the functions (``import allanins`` never imports it)
+and always with the non-interactive Agg backend, so the plots work on headless machines.
+"""
+from __future__ import annotations
+
+import math
+from typing import Dict, Optional, Sequence
+
+import numpy as np
+
+__all__ = ["allan_model", "plot_allan", "plot_errors"]
+
+_TERM_SLOPE = {"Q": "-1", "N": "-1/2", "B": "0", "K": "+1/2", "R": "+1"}
+_TERM_NAME = {"Q": "quantization", "N": "white (ARW/VRW)", "B": "bias instability", "K": "rate random walk",
+              "R": "rate ramp"}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def allan_model(tau, Q=0.0, N=0.0, B=0.0, K=0.0, R=0.0, terms: bool = False):
+    """Allan deviation of the five-term model (MODEL.md eq. 2) at tau (s); with ``terms`` a dict of
+    each term's own deviation as well."""
+    tau = np.asarray(tau, dtype=float)
+    parts = {"Q": 3.0 * Q ** 2 / tau ** 2, "N": N ** 2 / tau, "B": B ** 2 * 2.0 * math.log(2.0) / math.pi + 0 * tau,
+             "K": K ** 2 * tau / 3.0, "R": R ** 2 * tau ** 2 / 2.0}
+    total = np.sqrt(sum(parts.values()))
+    if terms:
+        return total, {k: np.sqrt(v) for k, v in parts.items()}
+    return total
+
+
+def _engineering(sensor: str):
+    # Allan deviation axis unit: deg/h for gyros, m/s^2 for accelerometers.
+    return (math.pi / 180.0 / 3600.0, "deg/h") if sensor == "gyro" else (1.0, "m/s^2")
+
+
+def plot_allan(result, names: Sequence[str], sensors: Sequence[str], path: str, *, fit=None, slopes=None,
+               truth: Optional[Dict[str, np.ndarray]] = None, title: str = "") -> str:
+    """Allan deviation of each channel, one log-log panel per sensor kind (accelerometers, gyros).
+
+    Parameters
+    ----------
+    result : AllanResult (N x C, SI rate units)
+    names, sensors : channel names and "gyro" / "accel" per channel
+    path : output PNG
+    fit : NoiseCoefficients, optional
+        Drawn as the model curve (dashed) and its resolved terms (dotted, labelled with their slope).
+    slopes : NoiseCoefficients, optional
+        The article's reading: the B point (sigma_min) and the N point (1 s) are marked.
+    truth : dict of arrays (Q, N, B, K, R per channel), optional
+        The synthesized truth, drawn as a thin grey model curve.
+    """
+    plt = _pyplot()
+    kinds = [k for k in ("accel", "gyro") if k in sensors]
+    fig, axes = plt.subplots(1, len(kinds), figsize=(6.4 * len(kinds), 5.0), squeeze=False)
+    taus = np.asarray(result.taus)
+    dev = np.asarray(result.dev).reshape(len(taus), -1)
+    lo = None if result.dev_lo is None else np.asarray(result.dev_lo).reshape(len(taus), -1)
+    hi = None if result.dev_hi is None else np.asarray(result.dev_hi).reshape(len(taus), -1)
+    tt = np.geomspace(taus[0], taus[-1], 200)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, kind in zip(axes[0], kinds):
+        scale, unit = _engineering(kind)
+        chans = [i for i, s in enumerate(sensors) if s == kind]
+        for j, c in enumerate(chans):
+            col = colors[j % len(colors)]
+            y = dev[:, c] / scale
+            if lo is not None and hi is not None:
+                ax.errorbar(taus, y, yerr=[y - lo[:, c] / scale, hi[:, c] / scale - y], fmt="o", ms=3, color=col,
+                            capsize=2, lw=0.8, label=f"{names[c]}")
+            else:
+                ax.loglog(taus, y, "o", ms=3, color=col, label=f"{names[c]}")
+            if fit is not None:
+                q = {t: float(fit[t][c]) for t in ("Q", "N", "B", "K", "R")}
+                res = {t: bool(fit.resolved[t][c]) for t in q}
+                shown = {t: (q[t] if res[t] else 0.0) for t in q}
+                total, parts = allan_model(tt, terms=True, **shown)
+                ax.loglog(tt, total / scale, "--", color=col, lw=1.0)
+                for t, v in parts.items():
+                    if res[t] and q[t] > 0:
+                        ax.loglog(tt, v / scale, ":", color=col, lw=0.9)
+                        k = len(tt) // 6 if t in ("Q", "N") else (5 * len(tt)) // 6 if t in ("K", "R") else len(tt) // 2
+                        ax.annotate(f"{t} ({_TERM_SLOPE[t]})", (tt[k], v[k] / scale), fontsize=7, color=col,
+                                    textcoords="offset points", xytext=(0, 4))
+            if truth is not None:
+                tv = {t: float(np.asarray(truth.get(t, np.zeros(len(sensors))))[c]) for t in ("Q", "N", "B", "K", "R")}
+                ax.loglog(tt, allan_model(tt, **tv) / scale, "-", color="0.6", lw=0.8,
+                          label="synthesized truth" if j == 0 else None)
+            if slopes is not None:
+                bmin = float(slopes["B"][c]) * math.sqrt(2.0 * math.log(2.0) / math.pi)
+                if bool(slopes.resolved["B"][c]):
+                    k = int(np.argmin(dev[:, c]))
+                    ax.plot([taus[k]], [bmin / scale], "v", color=col, ms=7, mfc="none")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("averaging time tau, s")
+        ax.set_ylabel(f"Allan deviation, {unit}")
+        ax.set_title(("gyros" if kind == "gyro" else "accelerometers")
+                     + " (dashed: fit, dotted: resolved terms (slope), bars: "
+                     + (f"{100 * result.confidence:.0f} % interval)" if result.confidence else "no interval)"),
+                     fontsize=8)
+        ax.grid(True, which="both", lw=0.3, alpha=0.6)
+        ax.legend(fontsize=7, loc="best")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, format="png")
+    plt.close(fig)
+    return path
+
+
+def plot_errors(runs: Dict[str, dict], path: str, title: str = "",
+                published: Optional[Dict[str, np.ndarray]] = None) -> str:
+    """Growth of the position, velocity and attitude errors.
+
+    Parameters
+    ----------
+    runs : {label: {"t": (n,), "dS": (n, 3) m, "dV": (n, 3) m/s, "dalpha": (n, 3) rad}}
+        For example ``{"envelope": ..., "covariance 1-sigma": ...}``; magnitudes are plotted.
+    published : {"t": (k,), "dS": (k, 3)}, optional
+        Points to mark on the position panel (the article's Table 3).
+    """
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(15.0, 4.6))
+    styles = ["-", "--", ":", "-."]
+    colors = ["tab:blue", "tab:orange", "tab:green"]
+    panels = [("dS", 1.0, "position error, m"), ("dV", 1.0, "velocity error, m/s"),
+              ("dalpha", math.pi / 180.0 / 60.0, "attitude error, arcmin")]
+    for ax, (key, scale, label) in zip(axes, panels):
+        for r, (name, run) in enumerate(runs.items()):
+            t = np.asarray(run["t"])
+            y = np.abs(np.asarray(run[key])) / scale
+            for a in range(3):
+                ax.plot(t, y[:, a], styles[r % len(styles)], color=colors[a], lw=1.1,
+                        label=f"{'xyz'[a]} {name}")
+        if key == "dS" and published is not None:
+            pt = np.asarray(published["t"])
+            ps = np.asarray(published["dS"])
+            for a in range(3):
+                ax.plot(pt, ps[:, a], "s", color=colors[a], mfc="none", ms=7,
+                        label="article's Table 3" if a == 0 else None)
+        ax.set_xlabel("time since start, s")
+        ax.set_ylabel(label)
+        ax.grid(True, lw=0.3, alpha=0.6)
+        ax.legend(fontsize=7)
+    axes[0].set_title("geographic frame: x along track, y up, z across", fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, format="png")
+    plt.close(fig)
+    return path

@@ -1,0 +1,301 @@
+"""Tables, JSON, sensor-error files and all-or-nothing output directories for the command line.
+
+Sensor-error files (``allanins propagate --sensor FILE``) are JSON or YAML. Every value names its
+unit; a value is a number or a 3-list (one per sensor axis), or a 3x3 matrix for scale factors and
+misalignments, written ``{"value": ..., "unit": "..."}`` or as a string ``"0.021 deg/sqrt(h)"``::
+
+    {"gyro":  {"N": {"value": [0.021115, 0.037593, 0.0416113], "unit": "deg/sqrt(h)"},
+               "B": {"value": [0.018792, 0.020605, 0.040154], "unit": "deg/h"}},
+     "accel": {"N": "1.3 m/s/sqrt(h)", "B": {"value": 3.44e-3, "unit": "m/s^2"},
+               "scale_factor": "1000 ppm"},
+     "scale_factor_input": "specific_force"}
+
+Terms: N (also ``arw``, ``vrw``, ``noise_density``), B (``bias_instability``), K (``rrw``,
+``random_walk``), Q (``quantization``), R (``trend``, ``rate_ramp``), ``bias``, ``scale_factor``,
+``misalignment``. The JSON that ``allanins analyze`` writes has a ``sensor`` section in this form and
+is accepted as it is; so is a Kalibr ``imu.yaml``.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+from typing import Any, Dict, Iterable, List, Optional, Sequence
+
+import numpy as np
+
+from .io import parse_unit
+
+__all__ = ["OutputDir", "to_jsonable", "write_json", "text_table", "read_sensor_file", "sensor_section",
+           "SENSOR_FIELDS"]
+
+
+class OutputDir:
+    """Write files into a temporary directory next to ``path`` and move them into ``path`` only when
+    the block finishes without an exception; otherwise nothing is left behind.
+
+    ``with OutputDir("out") as d: d.path("a.json")`` gives the temporary file name to write.
+    """
+
+    def __init__(self, final: str):
+        self.final = os.path.abspath(final)
+        self.tmp: Optional[str] = None
+        self.files: List[str] = []
+
+    def __enter__(self) -> "OutputDir":
+        parent = os.path.dirname(self.final) or "."
+        if os.path.exists(self.final) and not os.path.isdir(self.final):
+            raise ValueError(f"{self.final} exists and is not a directory")
+        if not os.path.isdir(parent):
+            raise ValueError(f"cannot write into {self.final}: the directory {parent} does not exist")
+        self.tmp = tempfile.mkdtemp(prefix=".allanins-", dir=parent)
+        return self
+
+    def path(self, name: str) -> str:
+        self.files.append(name)
+        return os.path.join(self.tmp, name)
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        try:
+            if exc_type is None:
+                os.makedirs(self.final, exist_ok=True)
+                for name in self.files:
+                    src = os.path.join(self.tmp, name)
+                    if os.path.exists(src):
+                        os.replace(src, os.path.join(self.final, name))
+        finally:
+            shutil.rmtree(self.tmp, ignore_errors=True)
+        return False
+
+    def final_path(self, name: str) -> str:
+        return os.path.join(self.final, name)
+
+
+def to_jsonable(x: Any) -> Any:
+    """numpy arrays and scalars to lists and floats; non-finite floats to None (JSON has no NaN)."""
+    if isinstance(x, dict):
+        return {str(k): to_jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [to_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return to_jsonable(x.tolist())
+    if isinstance(x, (np.bool_, bool)):
+        return bool(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        v = float(x)
+        return v if math.isfinite(v) else None
+    return x
+
+
+def write_json(path: str, obj: Any) -> None:
+    with open(path, "w", encoding="utf-8") as fh:
+        json.dump(to_jsonable(obj), fh, indent=1, allow_nan=False)
+        fh.write("\n")
+
+
+def text_table(header: Sequence[str], rows: Iterable[Sequence[Any]], align: Optional[str] = None) -> str:
+    """A plain text table; ``align`` is one of 'l' / 'r' per column (default: first left, rest right)."""
+    rows = [[str(c) for c in r] for r in rows]
+    header = [str(h) for h in header]
+    n = len(header)
+    align = align or ("l" + "r" * (n - 1))
+    w = [max([len(header[i])] + [len(r[i]) for r in rows]) for i in range(n)]
+
+    def fmt(r):
+        return "  ".join(c.ljust(w[i]) if align[i] == "l" else c.rjust(w[i]) for i, c in enumerate(r)).rstrip()
+
+    sep = "  ".join("-" * x for x in w)
+    return "\n".join([fmt(header), sep] + [fmt(r) for r in rows])
+
+
+# Sensor-error fields (the SensorErrors names of include/allanins/error_model.hpp) with their
+# dimensions (angle, length, time) and shape.
+SENSOR_FIELDS = {
+    "gyro": {"N": ("gyro_arw", (1, 0, -0.5)), "B": ("gyro_bias_instability", (1, 0, -1)),
+             "K": ("gyro_rrw", (1, 0, -1.5)), "Q": ("gyro_quantization", (1, 0, 0)),
+             "R": ("gyro_trend", (1, 0, -2)), "bias": ("gyro_bias", (1, 0, -1)),
+             "scale_factor": ("gyro_scale_factor", (0, 0, 0)), "misalignment": ("gyro_misalignment", (1, 0, 0))},
+    "accel": {"N": ("accel_vrw", (0, 1, -1.5)), "B": ("accel_bias_instability", (0, 1, -2)),
+              "K": ("accel_rrw", (0, 1, -2.5)), "Q": ("accel_quantization", (0, 1, -1)),
+              "R": ("accel_trend", (0, 1, -3)), "bias": ("accel_bias", (0, 1, -2)),
+              "scale_factor": ("accel_scale_factor", (0, 0, 0)), "misalignment": ("accel_misalignment", (1, 0, 0))},
+}
+_ALIASES = {"arw": "N", "vrw": "N", "noise_density": "N", "white": "N", "bias_instability": "B", "flicker": "B",
+            "rrw": "K", "random_walk": "K", "rate_random_walk": "K", "quantization": "Q", "trend": "R",
+            "rate_ramp": "R", "scale": "scale_factor", "sf": "scale_factor"}
+_MATRIX = ("scale_factor", "misalignment")
+_KALIBR = {"accelerometer_noise_density": ("accel", "N", "m/s^2/sqrt(Hz)"),
+           "accelerometer_random_walk": ("accel", "K", "m/s^3/sqrt(Hz)"),
+           "gyroscope_noise_density": ("gyro", "N", "rad/s/sqrt(Hz)"),
+           "gyroscope_random_walk": ("gyro", "K", "rad/s^2/sqrt(Hz)")}
+
+
+def _value_and_unit(v, where: str):
+    if isinstance(v, dict):
+        if "value" not in v:
+            raise ValueError(f"{where}: a value needs 'value' and 'unit'")
+        val, unit = v["value"], v.get("unit")
+    elif isinstance(v, str):
+        parts = v.strip().split(None, 1)
+        try:
+            val = float(parts[0])
+        except ValueError:
+            raise ValueError(f"{where}: cannot read {v!r} as 'number unit'") from None
+        unit = parts[1] if len(parts) > 1 else None
+    else:
+        val, unit = v, None
+    if unit is None:
+        raise ValueError(f"{where}: give the unit ({{\"value\": ..., \"unit\": \"...\"}} or \"number unit\")")
+    try:
+        arr = np.asarray(val, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}: the value {val!r} is not a number or a list of numbers") from None
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{where}: the value is not finite")
+    return arr, str(unit)
+
+
+def _to_field(arr: np.ndarray, term: str, where: str) -> np.ndarray:
+    if term in _MATRIX:
+        if arr.ndim == 0:
+            m = np.eye(3) * float(arr) if term == "scale_factor" else None
+            if m is None:
+                raise ValueError(f"{where}: a misalignment is a 3x3 matrix (zero diagonal)")
+            return m
+        if arr.shape == (3,):
+            if term == "misalignment":
+                raise ValueError(f"{where}: a misalignment is a 3x3 matrix (zero diagonal)")
+            return np.diag(arr)
+        if arr.shape == (3, 3):
+            return arr
+        raise ValueError(f"{where}: expected a number, 3 values or a 3x3 matrix, got shape {arr.shape}")
+    if arr.ndim == 0:
+        return np.full(3, float(arr))
+    if arr.shape == (3,):
+        return arr
+    raise ValueError(f"{where}: expected a number or 3 values (x, y, z), got shape {arr.shape}")
+
+
+def sensor_errors_from_mapping(doc: dict, where: str = "sensor") -> Dict[str, Any]:
+    """SI sensor errors (SensorErrors field names -> arrays) from a parsed sensor document."""
+    if not isinstance(doc, dict):
+        raise ValueError(f"{where}: expected a mapping with 'gyro' and/or 'accel'")
+    if "sensor" in doc and isinstance(doc["sensor"], dict):  # the JSON of `allanins analyze`
+        doc = doc["sensor"]
+        where = f"{where}: sensor"
+    out: Dict[str, Any] = {}
+    if any(k in doc for k in _KALIBR):
+        for key, (sensor, term, unit) in _KALIBR.items():
+            if key in doc:
+                fieldname, dims = SENSOR_FIELDS[sensor][term]
+                out[fieldname] = np.full(3, float(doc[key]) * parse_unit(unit)[0])
+        return out
+    known = set()
+    for sensor in ("gyro", "accel"):
+        block = doc.get(sensor)
+        if block is None:
+            continue
+        known.add(sensor)
+        if not isinstance(block, dict):
+            raise ValueError(f"{where}.{sensor}: expected a mapping of terms")
+        for key, v in block.items():
+            term = _ALIASES.get(str(key).lower(), key)
+            if term not in SENSOR_FIELDS[sensor]:
+                raise ValueError(f"{where}.{sensor}: unknown term {key!r}; known: N (arw/vrw), B, K, Q, R, bias, "
+                                 f"scale_factor, misalignment")
+            w = f"{where}.{sensor}.{key}"
+            arr, unit = _value_and_unit(v, w)
+            fieldname, dims = SENSOR_FIELDS[sensor][term]
+            f, d = parse_unit(unit)
+            if any(abs(a - b) > 1e-12 for a, b in zip(d, dims)) and not (term == "misalignment" and d == (0.0, 0.0, 0.0)):
+                raise ValueError(f"{w}: unit {unit!r} is not a unit of {sensor} {term}")
+            out[fieldname] = _to_field(arr * f, term, w)
+    if not known:
+        raise ValueError(f"{where}: no 'gyro' or 'accel' section (nor Kalibr keys)")
+    sfi = doc.get("scale_factor_input")
+    if sfi is not None:
+        if sfi not in ("specific_force", "kinematic_acceleration"):
+            raise ValueError(f"{where}: scale_factor_input must be 'specific_force' or 'kinematic_acceleration'")
+        out["accel_scale_factor_input"] = sfi
+    return out
+
+
+def read_sensor_file(path: str) -> Dict[str, Any]:
+    """Sensor errors in SI from a JSON or YAML file (see the module docstring)."""
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    with open(path, "r", encoding="utf-8") as fh:
+        text = fh.read()
+    if not text.strip():
+        raise ValueError(f"{path}: the file is empty")
+    doc = None
+    if path.lower().endswith(".json") or text.lstrip().startswith("{"):
+        try:
+            doc = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not valid JSON ({e.msg} at line {e.lineno})") from None
+    else:
+        try:
+            import yaml  # optional: pip install allanins[yaml]
+        except ImportError:
+            doc = _mini_yaml(text, path)
+        else:
+            try:
+                doc = yaml.safe_load(text)
+            except yaml.YAMLError as e:
+                raise ValueError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
+    return sensor_errors_from_mapping(doc, where=path)
+
+
+def _mini_yaml(text: str, path: str) -> dict:
+    """Flat 'key: value' YAML (a Kalibr imu.yaml) without pyyaml; nested files need pyyaml."""
+    out = {}
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].rstrip()
+        if not line.strip():
+            continue
+        if line.startswith((" ", "\t")) or ":" not in line:
+            raise ValueError(f"{path}: nested YAML needs pyyaml (pip install 'allanins[yaml]') or use JSON")
+        k, v = line.split(":", 1)
+        v = v.strip()
+        try:
+            out[k.strip()] = float(v)
+        except ValueError:
+            out[k.strip()] = v
+    return out
+
+
+def sensor_section(noise, sensors: Sequence[str], use_bounds: bool = True) -> dict:
+    """The ``sensor`` section of the analyze JSON (propagate's input format) from fitted coefficients.
+
+    Per sensor and term: the values per axis in engineering units, the unit, whether resolved and the
+    1-sigma. Unresolved terms carry their upper bound (``use_bounds``) or zero.
+    """
+    from .units import engineering_unit
+
+    out: Dict[str, Any] = {"format": "allanins-sensor/1",
+                           "note": "unresolved terms are upper bounds" if use_bounds else "unresolved terms set to 0"}
+    for sensor in ("gyro", "accel"):
+        idx = [i for i, s in enumerate(sensors) if s == sensor]
+        if not idx:
+            continue
+        block = {}
+        for term in ("N", "B", "K", "Q", "R"):
+            name, _si, f = engineering_unit(sensor, term)
+            vals = np.asarray(noise[term], dtype=float)[idx] / f
+            res = np.asarray(noise.resolved[term], dtype=bool)[idx]
+            sd = np.asarray(noise.sigma[term], dtype=float)[idx] / f
+            if not use_bounds:
+                vals = np.where(res, vals, 0.0)
+            if len(idx) < 3:  # pad missing axes with zero errors
+                vals = np.concatenate([vals, np.zeros(3 - len(idx))])
+                res = np.concatenate([res, np.ones(3 - len(idx), dtype=bool)])
+                sd = np.concatenate([sd, np.zeros(3 - len(idx))])
+            block[term] = {"value": vals[:3].tolist(), "unit": name, "resolved": res[:3].tolist(),
+                           "sigma": sd[:3].tolist()}
+        out[sensor] = block
+    return out
