@@ -1,8 +1,10 @@
 // Welch power spectral density (see the design note in spectral.hpp).
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <complex>
+#include <vector>
 
 #include "allanins/spectral.hpp"
 #include "fftw_backend.hpp"
@@ -17,6 +19,11 @@ Eigen::Index default_segment_length(Eigen::Index n) {
     Eigen::Index L = 8;
     while (2 * L <= target) L *= 2;
     return std::min(L, n);
+}
+
+// Periodic Hann window w_i = (1 - cos(2 pi i / L)) / 2.
+double hann(Eigen::Index i, Eigen::Index L) {
+    return 0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(L));
 }
 
 // Removes the mean, or the least-squares line, from x[0..L).
@@ -42,63 +49,74 @@ void detrend(double* x, Eigen::Index L, Detrend how) {
 
 }  // namespace
 
-PsdResult welch_psd_view(const ConstStridedView& x, double rate_hz, const WelchOptions& opt) {
+WelchLayout welch_layout(Eigen::Index n, Eigen::Index cols, double rate_hz, const WelchOptions& opt) {
     ALLANINS_CHECK(std::isfinite(rate_hz) && rate_hz > 0.0, "rate must be finite and > 0 Hz, got ", rate_hz);
-    const Eigen::Index n = x.rows;
     ALLANINS_CHECK(n >= 2, "welch_psd needs at least 2 samples, got ", n);
-    ALLANINS_CHECK(x.cols >= 1, "welch_psd needs at least one channel, got ", x.cols);
+    ALLANINS_CHECK(cols >= 1, "welch_psd needs at least one channel, got ", cols);
     ALLANINS_CHECK(std::isfinite(opt.overlap) && opt.overlap >= 0.0 && opt.overlap < 1.0,
                    "overlap must be in [0, 1), got ", opt.overlap);
     const Eigen::Index L = (opt.segment_length == 0) ? default_segment_length(n) : opt.segment_length;
     ALLANINS_CHECK(L >= 2 && L <= n, "segment_length must be in [2, n = ", n, "], got ", opt.segment_length);
     ALLANINS_CHECK(L <= INT_MAX, "segment_length beyond FFTW's int sizes: ", L);
+    WelchLayout lay;
+    lay.segment_length = L;
+    const auto overlap_samples = static_cast<Eigen::Index>(std::llround(opt.overlap * static_cast<double>(L)));
+    lay.step = std::max<Eigen::Index>(1, L - overlap_samples);
+    lay.segments = 1 + (n - L) / lay.step;
+    lay.bins = L / 2 + 1;
+    lay.resolution_hz = rate_hz / static_cast<double>(L);
+    // Periodic Hann: sum w = L/2, sum w^2 = 3L/8, so the ENBW is 1.5 bins (for L >= 3).
+    double sw = 0.0, sw2 = 0.0;
+    for (Eigen::Index i = 0; i < L; ++i) {
+        const double w = hann(i, L);
+        sw += w;
+        sw2 += w * w;
+    }
+    lay.enbw_hz = rate_hz * sw2 / (sw * sw);
+    return lay;
+}
+
+void welch_psd_view(const ConstStridedView& x, double rate_hz, const WelchOptions& opt, const WelchLayout& lay,
+                    double* psd) {
+    const Eigen::Index n = x.rows;
+    const WelchLayout check = welch_layout(n, x.cols, rate_hz, opt);
+    ALLANINS_CHECK(check.segment_length == lay.segment_length && check.bins == lay.bins,
+                   "welch_psd: layout does not match the data (", lay.segment_length, " vs ", check.segment_length, ")");
     for (Eigen::Index c = 0; c < x.cols; ++c)
         for (Eigen::Index i = 0; i < n; ++i) {
             const double v = x.data[i * x.row_stride + c * x.col_stride];
             ALLANINS_CHECK(std::isfinite(v), "data must be finite: sample ", i, " of channel ", c, " is ", v);
         }
 
-    const Eigen::Index overlap_samples = static_cast<Eigen::Index>(std::llround(opt.overlap * static_cast<double>(L)));
-    const Eigen::Index step = std::max<Eigen::Index>(1, L - overlap_samples);
-    const Eigen::Index segments = 1 + (n - L) / step;
-    const Eigen::Index nf = L / 2 + 1;
-
-    // Periodic Hann window: w_i = (1 - cos(2 pi i / L)) / 2.
-    Eigen::VectorXd w(L);
-    for (Eigen::Index i = 0; i < L; ++i) w[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(L));
-    const double sum_w = w.sum();
-    const double sum_w2 = w.squaredNorm();
+    const Eigen::Index L = lay.segment_length, nf = lay.bins, step = lay.step, segments = lay.segments;
+    std::vector<double> w(static_cast<std::size_t>(L));
+    double sum_w2 = 0.0;
+    for (Eigen::Index i = 0; i < L; ++i) {
+        w[static_cast<std::size_t>(i)] = hann(i, L);
+        sum_w2 += w[static_cast<std::size_t>(i)] * w[static_cast<std::size_t>(i)];
+    }
 
     const auto plan = fftw::plan(fftw::Kind::r2c, static_cast<int>(L));
     fftw::Buffer<double> seg(static_cast<std::size_t>(L));
     fftw::Buffer<std::complex<double>> spec(static_cast<std::size_t>(nf));
 
-    PsdResult r;
-    r.segment_length = L;
-    r.segments = segments;
-    r.resolution_hz = rate_hz / static_cast<double>(L);
-    r.enbw_hz = rate_hz * sum_w2 / (sum_w * sum_w);
-    r.freq = Eigen::VectorXd::LinSpaced(nf, 0.0, static_cast<double>(nf - 1)) * r.resolution_hz;
-    r.psd = Eigen::MatrixXd::Zero(nf, x.cols);
-
     const double scale = 1.0 / (rate_hz * sum_w2 * static_cast<double>(segments));
     for (Eigen::Index c = 0; c < x.cols; ++c) {
         const double* col = x.data + c * x.col_stride;
-        auto acc = r.psd.col(c);
+        double* acc = psd + c * nf;
+        std::fill(acc, acc + nf, 0.0);
         for (Eigen::Index s = 0; s < segments; ++s) {
             const double* src = col + s * step * x.row_stride;
             for (Eigen::Index i = 0; i < L; ++i) seg[i] = src[i * x.row_stride];
             detrend(seg.data(), L, opt.detrend);
-            for (Eigen::Index i = 0; i < L; ++i) seg[i] *= w[i];
+            for (Eigen::Index i = 0; i < L; ++i) seg[i] *= w[static_cast<std::size_t>(i)];
             plan->execute_r2c(seg.data(), spec.data());
             for (Eigen::Index k = 0; k < nf; ++k) acc[k] += std::norm(spec[k]);
         }
-        acc *= scale;
         // One-sided: fold the negative frequencies onto the positive ones (not DC, not Nyquist).
         const Eigen::Index last = (L % 2 == 0) ? nf - 1 : nf;
-        for (Eigen::Index k = 1; k < last; ++k) acc[k] *= 2.0;
+        for (Eigen::Index k = 0; k < nf; ++k) acc[k] *= (k >= 1 && k < last) ? 2.0 * scale : scale;
     }
-    return r;
 }
 
 }  // namespace detail

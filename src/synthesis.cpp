@@ -291,29 +291,19 @@ void synthesize_strided(double* out, Eigen::Index rs, Eigen::Index cs, Eigen::In
 
 }  // namespace
 
-Eigen::MatrixXd synthesize(Eigen::Index n, double rate_hz, const std::vector<NoiseSpec>& channels,
-                           std::uint64_t seed, SynthesisOutput output) {
+namespace detail {
+
+void check_synthesis(Eigen::Index n, double rate_hz, const std::vector<NoiseSpec>& channels) {
     check_common(n, rate_hz, channels);
-    Eigen::MatrixXd out(n, static_cast<Eigen::Index>(channels.size()));
-    synthesize_strided(out.data(), 1, n, n, rate_hz, channels, seed, output);
-    return out;
 }
 
-Eigen::VectorXd synthesize(Eigen::Index n, double rate_hz, const NoiseSpec& spec, std::uint64_t seed,
-                           SynthesisOutput output) {
-    const std::vector<NoiseSpec> one{spec};
-    check_common(n, rate_hz, one);
-    Eigen::VectorXd out(n);
-    synthesize_strided(out.data(), 1, n, n, rate_hz, one, seed, output);
-    return out;
-}
-
-void synthesize_into(Eigen::Ref<RowMatrixXd> out, double rate_hz, const std::vector<NoiseSpec>& channels,
+void synthesize_view(const StridedView& out, double rate_hz, const std::vector<NoiseSpec>& channels,
                      std::uint64_t seed, SynthesisOutput output) {
-    check_common(out.rows(), rate_hz, channels);
-    ALLANINS_CHECK(out.cols() == static_cast<Eigen::Index>(channels.size()), "output has ", out.cols(),
+    check_common(out.rows, rate_hz, channels);
+    ALLANINS_CHECK(out.cols == static_cast<Eigen::Index>(channels.size()), "output has ", out.cols,
                    " columns for ", channels.size(), " channels");
-    synthesize_strided(out.data(), out.outerStride(), 1, out.rows(), rate_hz, channels, seed, output);
+    synthesize_strided(out.data, out.row_stride, out.col_stride, out.rows, rate_hz, channels, seed, output);
 }
 
+}  // namespace detail
 }  // namespace allanins

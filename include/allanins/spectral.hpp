@@ -76,28 +76,6 @@ struct NoiseSpec {
 /// Row-major dynamic matrix (the layout of a C-ordered numpy N x C array).
 using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-/// @brief Synthesizes an n x C record, one column per channel (see the file's design note).
-/// @param n        samples per channel, >= 2
-/// @param rate_hz  sampling rate 1/tau0, Hz, finite and > 0
-/// @param channels one NoiseSpec per channel (C >= 1)
-/// @param seed     the record is a pure function of the seed (and of n, rate, specs)
-/// @param output   rate (unit/s) or increment per tick (unit)
-/// @throws allanins::invalid_argument for n < 2, a rate that is not finite and positive, no
-///         channels, a coefficient that is negative or not finite, or a record too long for FFTW's
-///         int sizes when B > 0 (n above about 1e9).
-Eigen::MatrixXd synthesize(Eigen::Index n, double rate_hz, const std::vector<NoiseSpec>& channels,
-                           std::uint64_t seed, SynthesisOutput output = SynthesisOutput::rate);
-
-/// @brief One channel: an n-vector (channel index 0 of the multi-channel call with the same seed).
-/// @throws allanins::invalid_argument as the multi-channel overload.
-Eigen::VectorXd synthesize(Eigen::Index n, double rate_hz, const NoiseSpec& spec, std::uint64_t seed,
-                           SynthesisOutput output = SynthesisOutput::rate);
-
-/// @brief As synthesize(), writing into a caller-owned row-major n x C matrix (no copy into numpy).
-/// @throws allanins::invalid_argument as synthesize(), or if out.cols() != channels.size().
-void synthesize_into(Eigen::Ref<RowMatrixXd> out, double rate_hz, const std::vector<NoiseSpec>& channels,
-                     std::uint64_t seed, SynthesisOutput output = SynthesisOutput::rate);
-
 /// @brief Per-segment trend removal before windowing.
 enum class Detrend { none, mean, linear };
 
@@ -121,14 +99,74 @@ struct PsdResult {
     double enbw_hz;               ///< equivalent noise bandwidth of one bin (1.5 rate / L for Hann), Hz
 };
 
+// The compiled boundary. Only raw pointers, sizes and plain structs cross it: every Eigen object is
+// allocated and freed on the caller's side (in the inline functions below), so the library and its
+// users may be compiled with different instruction sets (Eigen's allocation alignment follows them).
 namespace detail {
-/// A strided, read-only view of an n x C block of doubles (element (i, c) at data[i*rs + c*cs]).
+/// A strided view of an n x C block of doubles (element (i, c) at data[i*row_stride + c*col_stride]).
 struct ConstStridedView {
     const double* data;
     Eigen::Index rows, cols, row_stride, col_stride;
 };
-PsdResult welch_psd_view(const ConstStridedView& x, double rate_hz, const WelchOptions& opt);
+struct StridedView {
+    double* data;
+    Eigen::Index rows, cols, row_stride, col_stride;
+};
+/// Throws allanins::invalid_argument unless (n, rate_hz, channels) are valid synthesize() arguments.
+void check_synthesis(Eigen::Index n, double rate_hz, const std::vector<NoiseSpec>& channels);
+/// Fills out (out.cols == channels.size(), validated) with the record.
+void synthesize_view(const StridedView& out, double rate_hz, const std::vector<NoiseSpec>& channels,
+                     std::uint64_t seed, SynthesisOutput output);
+/// The segmentation welch_psd() uses for n samples; validates rate, n, C and the options.
+struct WelchLayout {
+    Eigen::Index segment_length, step, segments, bins;
+    double resolution_hz, enbw_hz;
+};
+WelchLayout welch_layout(Eigen::Index n, Eigen::Index cols, double rate_hz, const WelchOptions& opt);
+/// Writes the PSD, bins x C column-major, into psd; validates that x is finite.
+void welch_psd_view(const ConstStridedView& x, double rate_hz, const WelchOptions& opt, const WelchLayout& layout,
+                    double* psd);
 }  // namespace detail
+
+/// @brief Synthesizes an n x C record, one column per channel (see the file's design note).
+/// @param n        samples per channel, >= 2
+/// @param rate_hz  sampling rate 1/tau0, Hz, finite and > 0
+/// @param channels one NoiseSpec per channel (C >= 1)
+/// @param seed     the record is a pure function of the seed (and of n, rate, specs)
+/// @param output   rate (unit/s) or increment per tick (unit)
+/// @throws allanins::invalid_argument for n < 2, a rate that is not finite and positive, no
+///         channels, a coefficient that is negative or not finite, or a record too long for FFTW's
+///         int sizes when B > 0 (n above about 1e9).
+inline Eigen::MatrixXd synthesize(Eigen::Index n, double rate_hz, const std::vector<NoiseSpec>& channels,
+                                  std::uint64_t seed, SynthesisOutput output = SynthesisOutput::rate) {
+    detail::check_synthesis(n, rate_hz, channels);
+    const auto C = static_cast<Eigen::Index>(channels.size());
+    Eigen::MatrixXd out(n, C);
+    detail::synthesize_view({out.data(), n, C, 1, n}, rate_hz, channels, seed, output);
+    return out;
+}
+
+/// @brief One channel: an n-vector (channel index 0 of the multi-channel call with the same seed).
+/// @throws allanins::invalid_argument as the multi-channel overload.
+inline Eigen::VectorXd synthesize(Eigen::Index n, double rate_hz, const NoiseSpec& spec, std::uint64_t seed,
+                                  SynthesisOutput output = SynthesisOutput::rate) {
+    const std::vector<NoiseSpec> one{spec};
+    detail::check_synthesis(n, rate_hz, one);
+    Eigen::VectorXd out(n);
+    detail::synthesize_view({out.data(), n, 1, 1, n}, rate_hz, one, seed, output);
+    return out;
+}
+
+/// @brief As synthesize(), writing into a caller-owned row-major n x C matrix (no copy into numpy).
+/// @throws allanins::invalid_argument as synthesize(), or if out.cols() != channels.size().
+inline void synthesize_into(Eigen::Ref<RowMatrixXd> out, double rate_hz, const std::vector<NoiseSpec>& channels,
+                            std::uint64_t seed, SynthesisOutput output = SynthesisOutput::rate) {
+    detail::check_synthesis(out.rows(), rate_hz, channels);
+    ALLANINS_CHECK(out.cols() == static_cast<Eigen::Index>(channels.size()), "output has ", out.cols(),
+                   " columns for ", channels.size(), " channels");
+    detail::synthesize_view({out.data(), out.rows(), out.cols(), out.outerStride(), 1}, rate_hz, channels, seed,
+                            output);
+}
 
 /// @brief Welch PSD of each column of @p data (rows are samples, columns channels).
 ///
@@ -142,17 +180,25 @@ PsdResult welch_psd_view(const ConstStridedView& x, double rate_hz, const WelchO
 ///         [2, n], an overlap outside [0, 1), or non-finite data (the first offending sample named).
 template <typename Derived>
 PsdResult welch_psd(const Eigen::MatrixBase<Derived>& data, double rate_hz, const WelchOptions& opt = {}) {
+    const detail::WelchLayout lay = detail::welch_layout(data.rows(), data.cols(), rate_hz, opt);
+    PsdResult r;
+    r.segment_length = lay.segment_length;
+    r.segments = lay.segments;
+    r.resolution_hz = lay.resolution_hz;
+    r.enbw_hz = lay.enbw_hz;
+    r.freq = Eigen::VectorXd::LinSpaced(lay.bins, 0.0, static_cast<double>(lay.bins - 1)) * lay.resolution_hz;
+    r.psd.resize(lay.bins, data.cols());
     constexpr bool direct = std::is_same<typename Derived::Scalar, double>::value &&
                             bool(Eigen::internal::traits<Derived>::Flags & Eigen::DirectAccessBit);
     if constexpr (direct) {
         const auto& d = data.derived();
-        const detail::ConstStridedView v{d.data(), d.rows(), d.cols(), d.rowStride(), d.colStride()};
-        return detail::welch_psd_view(v, rate_hz, opt);
+        detail::welch_psd_view({d.data(), d.rows(), d.cols(), d.rowStride(), d.colStride()}, rate_hz, opt, lay,
+                               r.psd.data());
     } else {
         const Eigen::MatrixXd tmp = data.template cast<double>();
-        const detail::ConstStridedView v{tmp.data(), tmp.rows(), tmp.cols(), 1, tmp.rows()};
-        return detail::welch_psd_view(v, rate_hz, opt);
+        detail::welch_psd_view({tmp.data(), tmp.rows(), tmp.cols(), 1, tmp.rows()}, rate_hz, opt, lay, r.psd.data());
     }
+    return r;
 }
 
 // ---- relations between one-sided PSD levels and the Allan coefficients (IEEE Std 952 annex C) ----
