@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -173,6 +174,32 @@ private:
     detail::fftw::Buffer<std::complex<double>> spectrum_;
 };
 
+// The filter's spectrum costs one FFT of the padded size: the last few are kept, since Monte Carlo
+// runs ask for the same length over and over.
+std::shared_ptr<const FlickerFilter> flicker_filter(Eigen::Index n, int m) {
+    // Never destroyed: no FFTW plan is released during static destruction.
+    static auto* mutex_p = new std::mutex;
+    static auto* recent_p = new std::vector<std::pair<Eigen::Index, std::shared_ptr<const FlickerFilter>>>;
+    std::mutex& mutex = *mutex_p;
+    auto& recent = *recent_p;  // newest last
+    constexpr std::size_t kKeep = 3;
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (std::size_t i = 0; i < recent.size(); ++i)
+            if (recent[i].first == n) {
+                auto hit = recent[i];
+                recent.erase(recent.begin() + static_cast<std::ptrdiff_t>(i));
+                recent.push_back(hit);
+                return hit.second;
+            }
+    }
+    auto made = std::make_shared<const FlickerFilter>(n, m);
+    std::lock_guard<std::mutex> lock(mutex);
+    recent.emplace_back(n, made);
+    if (recent.size() > kKeep) recent.erase(recent.begin());
+    return made;
+}
+
 // One channel into y[0..n), zeroed by the caller.
 void synthesize_channel(Eigen::Index n, double tau0, const NoiseSpec& s, std::uint64_t seed, Eigen::Index channel,
                         const FlickerFilter* flicker, FlickerFilter::Work* fwork, std::vector<double>& scratch,
@@ -236,12 +263,12 @@ void synthesize_strided(double* out, Eigen::Index rs, Eigen::Index cs, Eigen::In
     const double tau0 = 1.0 / rate_hz;
     const bool any_flicker =
         std::any_of(channels.begin(), channels.end(), [](const NoiseSpec& s) { return s.B > 0.0; });
-    std::unique_ptr<FlickerFilter> flicker;
+    std::shared_ptr<const FlickerFilter> flicker;
     if (any_flicker) {
         const long long m = detail::fftw::good_size(2LL * static_cast<long long>(n) - 1);
         ALLANINS_CHECK(m <= INT_MAX, "flicker synthesis of n = ", n,
                        " samples needs an FFT beyond FFTW's int sizes (n <= about 1e9)");
-        flicker = std::make_unique<FlickerFilter>(n, static_cast<int>(m));
+        flicker = flicker_filter(n, static_cast<int>(m));
     }
     const double scale = (output == SynthesisOutput::increment) ? tau0 : 1.0;
     const std::size_t C = channels.size();
