@@ -1,0 +1,290 @@
+"""The command line as a user runs it: ``python -m allanins ...`` in a subprocess, on small generated
+files; the checks are on the numbers it writes (JSON, imu.yaml), not only on its exit status."""
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import allanins
+
+DEG = math.pi / 180.0
+HAVE_FIT = hasattr(allanins, "fit_noise")
+try:
+    from allanins import ins as _ins  # noqa: F401
+    HAVE_INS = True
+except ImportError:
+    HAVE_INS = False
+needs_fit = pytest.mark.skipif(not HAVE_FIT, reason="allanins.fit_noise not in this build")
+needs_ins = pytest.mark.skipif(not HAVE_INS, reason="allanins.ins (error model) not in this build")
+needs_synth = pytest.mark.skipif(not hasattr(allanins, "synthesize"), reason="built without FFTW")
+
+
+def run(*args, cwd=None, check=True):
+    env = dict(os.environ, MPLBACKEND="Agg")
+    p = subprocess.run([sys.executable, "-m", "allanins", *map(str, args)], capture_output=True, text=True,
+                       cwd=cwd, env=env, timeout=300)
+    if check and p.returncode != 0:
+        raise AssertionError(f"allanins {' '.join(map(str, args))} exited {p.returncode}:\n{p.stdout}\n{p.stderr}")
+    return p
+
+
+def error_line(p):
+    """The one line a failed command prints (progress lines excluded)."""
+    lines = [ln for ln in p.stderr.splitlines() if "error:" in ln]
+    assert len(lines) == 1, p.stderr
+    assert p.stdout.count("error") == 0
+    return lines[0]
+
+
+def white(n, level, channels, seed, rate):
+    rng = np.random.default_rng(seed)
+    return rng.standard_normal((n, channels)) * np.asarray(level) * math.sqrt(rate)
+
+
+# A 30 min, 100 Hz record of white noise with known N: gyro 0.05 deg/sqrt(h), accel 0.02 m/s/sqrt(h).
+RATE = 100.0
+NG = 0.05 * DEG / 60.0   # rad/sqrt(s)
+NA = 0.02 / 60.0         # m/s/sqrt(s)
+
+
+@pytest.fixture(scope="module")
+def csv_record(tmp_path_factory):
+    d = tmp_path_factory.mktemp("rec")
+    n = int(RATE * 1800)
+    g = white(n, NG, 3, 1, RATE)
+    a = white(n, NA, 3, 2, RATE)
+    t = 1000.0 + np.arange(n) / RATE
+    keep = np.ones(n, bool)
+    keep[30_000:30_007] = False      # 7 samples dropped
+    keep[100_000:100_002] = False    # 2 more
+    path = d / "imu.csv"
+    with open(path, "w") as fh:
+        fh.write("time,gx,gy,gz,ax,ay,az\n")
+        np.savetxt(fh, np.c_[t, np.rad2deg(g), a / 9.80665][keep], delimiter=",", fmt="%.12g")
+    return path
+
+
+def test_help_on_every_command():
+    out = run("--help").stdout
+    for cmd in ("demo", "analyze", "propagate"):
+        assert cmd in out
+    assert "--out" in run("demo", "--help").stdout
+    h = run("analyze", "--help").stdout
+    for opt in ("--gyro", "--accel", "--gyro-unit", "--accel-unit", "--kind", "--rate", "--time", "--gaps"):
+        assert opt in h
+    h = run("propagate", "--help").stdout
+    for opt in ("--sensor", "--trajectory", "--t-end", "--dt", "--mode"):
+        assert opt in h
+
+
+@needs_fit
+def test_analyze_csv_numbers(csv_record, tmp_path):
+    out = tmp_path / "out"
+    p = run("analyze", csv_record, "--gyro", "gx,gy,gz", "--accel", "ax,ay,az", "--gyro-unit", "deg/s",
+            "--accel-unit", "g", "--time", "time", "--rate", RATE, "--out", out)
+    assert "2 gap(s) with 9 dropped sample(s)" in p.stdout
+    doc = json.loads((out / "analysis.json").read_text())
+    assert doc["timing"]["gap_count"] == 2
+    assert doc["timing"]["dropped_samples"] == 9
+    assert doc["timing"]["gaps"][0]["row"] == 30_000
+    assert doc["timing"]["gaps"][0]["missing"] == 7
+    assert doc["timing"]["rate_hz"] == pytest.approx(RATE)
+    assert len(doc["segments"]["used"]) == 3
+    fit = {c["channel"]: c["terms"] for c in doc["fit"]}
+    for ch in ("gx", "gy", "gz"):
+        assert fit[ch]["N"]["resolved"]
+        assert fit[ch]["N"]["value_si"] == pytest.approx(NG, rel=0.04)
+        assert fit[ch]["N"]["unit"] == "deg/sqrt(h)"
+        assert fit[ch]["N"]["value"] == pytest.approx(0.05, rel=0.04)
+    for ch in ("ax", "ay", "az"):
+        assert fit[ch]["N"]["value_si"] == pytest.approx(NA, rel=0.04)
+        assert fit[ch]["N"]["value"] == pytest.approx(0.02, rel=0.04)
+    # Kalibr: densities equal the white-noise levels (rad/s/sqrt(Hz), m/s^2/sqrt(Hz))
+    text = (out / "imu.yaml").read_text()
+    kal = {}
+    for line in text.splitlines():
+        if line and not line.startswith("#") and ":" in line:
+            k, v = line.split(":", 1)
+            kal[k.strip()] = v.split("#")[0].strip()
+    assert float(kal["gyroscope_noise_density"]) == pytest.approx(NG, rel=0.05)
+    assert float(kal["accelerometer_noise_density"]) == pytest.approx(NA, rel=0.05)
+    assert float(kal["gyroscope_random_walk"]) >= 0 and float(kal["accelerometer_random_walk"]) >= 0
+    assert float(kal["update_rate"]) == RATE
+    assert kal["rostopic"] == "/imu0"
+    assert (out / "allan.png").stat().st_size > 10_000
+    # the Allan deviation in the JSON follows N / sqrt(tau) for white noise
+    allan = doc["allan"]
+    tau = np.array(allan["tau_s"])
+    gx = np.array(allan["channels"][3]["dev_si"])
+    k = np.argmin(abs(tau - 1.28))
+    assert gx[k] * math.sqrt(tau[k]) == pytest.approx(NG, rel=0.05)
+    lo = np.array(allan["channels"][3]["dev_lo_si"])
+    hi = np.array(allan["channels"][3]["dev_hi_si"])
+    assert np.all(lo < gx) and np.all(gx < hi)
+
+
+@needs_fit
+def test_analyze_yaml_is_valid_yaml(csv_record, tmp_path):
+    yaml = pytest.importorskip("yaml")
+    out = tmp_path / "o"
+    run("analyze", csv_record, "--gyro-unit", "deg/s", "--accel-unit", "g", "--no-plot", "--rostopic", "/imu",
+        "--out", out, "--quiet")
+    doc = yaml.safe_load((out / "imu.yaml").read_text())
+    assert set(doc) == {"accelerometer_noise_density", "accelerometer_random_walk", "gyroscope_noise_density",
+                        "gyroscope_random_walk", "update_rate", "rostopic"}
+    assert doc["rostopic"] == "/imu"
+    assert doc["gyroscope_noise_density"] == pytest.approx(NG, rel=0.05)
+    assert not (out / "allan.png").exists()
+
+
+def test_analyze_gaps_refuse(csv_record, tmp_path):
+    out = tmp_path / "o"
+    p = run("analyze", csv_record, "--gyro-unit", "deg/s", "--accel-unit", "g", "--gaps", "refuse", "--out", out,
+            check=False)
+    assert p.returncode == 2
+    line = error_line(p)
+    assert "2 gap(s)" in line and "9 dropped" in line and "row 30000" in line and "t = 300" in line
+    assert not out.exists()
+
+
+@needs_fit
+def test_analyze_npy_increments(tmp_path):
+    n = 60_000
+    x = np.c_[white(n, NA, 3, 3, RATE), white(n, NG, 3, 4, RATE)] / RATE  # increments per tick
+    path = tmp_path / "imu.npy"
+    np.save(path, x)
+    out = tmp_path / "o"
+    run("analyze", path, "--gyro-unit", "rad", "--accel-unit", "m/s", "--rate", RATE, "--no-plot", "--out", out,
+        "--quiet")
+    doc = json.loads((out / "analysis.json").read_text())
+    assert doc["input"]["kind"] == "increment"
+    assert doc["timing"]["gap_count"] == 0
+    for c in doc["fit"]:
+        want = NG if c["sensor"] == "gyro" else NA
+        assert c["terms"]["N"]["value_si"] == pytest.approx(want, rel=0.05)
+
+
+@pytest.mark.parametrize("case", ["missing file", "unknown column", "time not increasing", "empty data",
+                                  "unknown unit", "no rate", "bad kind"])
+def test_bad_input_one_line_and_nothing_written(tmp_path, case):
+    good = tmp_path / "g.csv"
+    with open(good, "w") as fh:
+        fh.write("t,gx,gy,gz\n")
+        for i in range(100):
+            fh.write(f"{i / 100:.2f},0.1,0.2,0.3\n")
+    args = {"missing file": [tmp_path / "nope.csv", "--gyro-unit", "deg/s"],
+            "unknown column": [good, "--gyro", "gx,gy,wz", "--gyro-unit", "deg/s"],
+            "unknown unit": [good, "--gyro-unit", "furlong/fortnight"],
+            "bad kind": [good, "--gyro-unit", "deg/s", "--kind", "increment"]}
+    if case == "time not increasing":
+        bad = tmp_path / "b.csv"
+        bad.write_text("t,gx,gy,gz\n0,1,1,1\n0.01,1,1,1\n0.01,1,1,1\n" + "".join(f"{0.02 + i / 100},1,1,1\n" for i in range(50)))
+        args[case] = [bad, "--gyro-unit", "deg/s"]
+    if case == "empty data":
+        empty = tmp_path / "e.csv"
+        empty.write_text("t,gx,gy,gz\n")
+        args[case] = [empty, "--gyro-unit", "deg/s"]
+    if case == "no rate":
+        nor = tmp_path / "n.csv"
+        nor.write_text("gx,gy,gz\n" + "1,2,3\n" * 100)
+        args[case] = [nor, "--gyro-unit", "deg/s"]
+    out = tmp_path / "out"
+    p = run("analyze", *args[case], "--out", out, check=False)
+    assert p.returncode == 2, p.stdout + p.stderr
+    line = error_line(p)
+    expect = {"missing file": "no such file", "unknown column": "no column 'wz'",
+              "time not increasing": "not increasing at row 2", "empty data": "no data rows",
+              "unknown unit": "unknown unit", "no rate": "--rate", "bad kind": "contradicts"}[case]
+    assert expect in line
+    assert not out.exists()
+    assert not [q for q in tmp_path.iterdir() if q.name.startswith(".allanins-")]
+
+
+def test_bad_option_is_one_line():
+    p = run("analyze", "x.csv", "--gaps", "maybe", check=False)
+    assert p.returncode == 2
+    assert len(p.stderr.strip().splitlines()) == 1
+
+
+# ---- propagate -------------------------------------------------------------------------------------
+
+@needs_ins
+def test_propagate_closed_forms(tmp_path):
+    """Paper trajectory (body level, no rotation), one source at a time: MODEL.md section 5 closed forms."""
+    b = 1e-3                     # m/s^2 constant accelerometer bias -> dS = b t^2 / 2
+    V = 0.05 / 60.0              # m/s/sqrt(s) VRW -> covariance dS = V t^1.5 / sqrt(3)
+    s = tmp_path / "s.json"
+    s.write_text(json.dumps({"accel": {"bias": {"value": [b, 0, 0], "unit": "m/s^2"},
+                                       "N": {"value": [0, 0, V * 60], "unit": "m/s/sqrt(h)"}}}))
+    out = tmp_path / "o"
+    T = 200.0
+    run("propagate", "--sensor", s, "--trajectory", "paper", "--t-end", T, "--dt", 0.05, "--mode", "both",
+        "--times", "100,200", "--out", out, "--quiet")
+    doc = json.loads((out / "propagation.json").read_text())
+    env = np.array(doc["propagation"]["envelope"]["dS_m"])
+    cov = np.array(doc["propagation"]["covariance"]["dS_m"])
+    assert abs(env[1, 0]) == pytest.approx(b * T ** 2 / 2, rel=1e-6)
+    assert abs(env[1, 2]) == pytest.approx(2.0 / 3.0 * V * T ** 1.5, rel=1e-4)  # envelope of the VRW
+    assert cov[1, 2] == pytest.approx(V * T ** 1.5 / math.sqrt(3.0), rel=1e-4)
+    assert cov[1, 0] == pytest.approx(b * T ** 2 / 2, rel=1e-6)                # random constant of 1-sigma b
+    assert (out / "errors.png").exists()
+
+
+@needs_ins
+@needs_fit
+def test_analyze_output_is_propagate_input(csv_record, tmp_path):
+    a = tmp_path / "a"
+    run("analyze", csv_record, "--gyro-unit", "deg/s", "--accel-unit", "g", "--no-plot", "--out", a, "--quiet")
+    out = tmp_path / "p"
+    p = run("propagate", "--sensor", a / "analysis.json", "--t-end", 60, "--mode", "covariance", "--no-plot",
+            "--out", out, "--quiet")
+    assert "error budget" in p.stdout
+    doc = json.loads((out / "propagation.json").read_text())
+    dS = np.array(doc["propagation"]["covariance"]["dS_m"])
+    assert np.all(np.isfinite(dS)) and np.all(dS[-1] > 0)
+    # The vertical channel (y) feels the accel y VRW: at least V t^1.5/sqrt(3) from it alone
+    assert dS[-1, 1] >= 0.9 * NA * 60 ** 1.5 / math.sqrt(3.0)
+
+
+@needs_ins
+def test_propagate_bad_sensor_file(tmp_path):
+    s = tmp_path / "s.json"
+    s.write_text(json.dumps({"gyro": {"N": {"value": 0.1, "unit": "m/s"}}}))
+    out = tmp_path / "o"
+    p = run("propagate", "--sensor", s, "--out", out, check=False)
+    assert p.returncode == 2
+    assert "not a unit of gyro N" in error_line(p)
+    assert not out.exists()
+    p = run("propagate", "--sensor", tmp_path / "missing.json", "--out", out, check=False)
+    assert p.returncode == 2 and "no such file" in error_line(p)
+
+
+# ---- demo ------------------------------------------------------------------------------------------
+
+@needs_synth
+@needs_fit
+@needs_ins
+def test_demo_short_record(tmp_path):
+    out = tmp_path / "demo"
+    p = run("demo", "--hours", 0.5, "--out", out)
+    assert "no reading of the article reproduces" in p.stdout.lower()
+    doc = json.loads((out / "demo.json").read_text())
+    for name in ("allan.png", "errors.png", "imu.yaml", "demo.json"):
+        assert (out / name).exists(), name
+    fit = doc["fit"]
+    true_N = [1.2997, 1.3055, 1.3086, 0.021115, 0.037593, 0.0416113]
+    for c, want in zip(fit, true_N):
+        assert c["terms"]["N"]["resolved"]
+        assert c["terms"]["N"]["value"] == pytest.approx(want, rel=0.03)
+    sc = doc["paper_scenario"]
+    assert sc["reproduces_table3_exactly"] is False
+    assert 0.05 < sc["largest_relative_difference"] < 0.15
+    env = np.array(sc["propagation"]["envelope"]["dS_m"])
+    cov = np.array(sc["propagation"]["covariance"]["dS_m"])
+    assert env.shape == (6, 3) and cov.shape == (6, 3)
+    assert np.all(np.abs(env[-1]) > cov[-1])  # the envelope overstates the 1-sigma
+    assert abs(env[-1, 0]) == pytest.approx(1005.61, rel=0.15)
