@@ -633,9 +633,9 @@ def read_rosbag(path: str, *, topic: Optional[str] = None, stamp: str = "header"
         for i, (conn, ts, raw) in enumerate(reader_cm.messages(connections=conns)):
             msg = reader_cm.deserialize(raw, conn.msgtype)
             if stamp == "bag":
-                t.append(ts * 1e-9)
-            else:
-                t.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+                t.append(int(ts))
+            else:  # integer nanoseconds: float seconds since 1970 would lose 0.2 us
+                t.append(int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec))
             w, f = msg.angular_velocity, msg.linear_acceleration
             g.append((w.x, w.y, w.z))
             a.append((f.x, f.y, f.z))
@@ -646,7 +646,7 @@ def read_rosbag(path: str, *, topic: Optional[str] = None, stamp: str = "header"
     if not t:
         raise ValueError(f"{path}: the topic {topic} has no messages")
     return ImuRecord(gyro=np.ascontiguousarray(g, dtype=np.float64), accel=np.ascontiguousarray(a, dtype=np.float64),
-                     kind="rate", t=np.asarray(t, dtype=np.float64), gyro_names=["gx", "gy", "gz"],
+                     kind="rate", t=(np.asarray(t, dtype=np.int64) - t[0]) * 1e-9, gyro_names=["gx", "gy", "gz"],
                      accel_names=["ax", "ay", "az"], source=f"{path} {topic}", topic=topic)
 
 

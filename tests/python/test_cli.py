@@ -288,3 +288,70 @@ def test_demo_short_record(tmp_path):
     assert env.shape == (6, 3) and cov.shape == (6, 3)
     assert np.all(np.abs(env[-1]) > cov[-1])  # the envelope overstates the 1-sigma
     assert abs(env[-1, 0]) == pytest.approx(1005.61, rel=0.15)
+
+
+# ---- ROS bags (only where the optional rosbags package is installed) --------------------------------
+
+def _write_bag(path, ros1, n, rate, level_g, level_a, drop=()):
+    from rosbags.typesys import Stores, get_typestore
+
+    ts = get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_HUMBLE)
+    T = ts.types
+    Imu, Header, Time = T["sensor_msgs/msg/Imu"], T["std_msgs/msg/Header"], T["builtin_interfaces/msg/Time"]
+    Quat, Vec = T["geometry_msgs/msg/Quaternion"], T["geometry_msgs/msg/Vector3"]
+    g = white(n, level_g, 3, 21, rate)
+    a = white(n, level_a, 3, 22, rate) + np.array([0.0, 0.0, 9.81])
+    if ros1:
+        from rosbags.rosbag1 import Writer
+        writer = Writer(path)
+    else:
+        from rosbags.rosbag2 import Writer
+        writer = Writer(path, version=9)
+    with writer as w:
+        conn = w.add_connection("/imu0", Imu.__msgtype__, typestore=ts)
+        for i in range(n):
+            if i in drop:
+                continue
+            t_ns = 1_700_000_000_000_000_000 + (i * 1_000_000_000) // int(rate)
+            hdr = {"stamp": Time(sec=t_ns // 10 ** 9, nanosec=t_ns % 10 ** 9), "frame_id": "imu"}
+            if ros1:
+                hdr["seq"] = i
+            msg = Imu(header=Header(**hdr), orientation=Quat(x=0.0, y=0.0, z=0.0, w=1.0),
+                      orientation_covariance=np.zeros(9),
+                      angular_velocity=Vec(x=g[i, 0], y=g[i, 1], z=g[i, 2]), angular_velocity_covariance=np.zeros(9),
+                      linear_acceleration=Vec(x=a[i, 0], y=a[i, 1], z=a[i, 2]),
+                      linear_acceleration_covariance=np.zeros(9))
+            raw = ts.serialize_ros1(msg, Imu.__msgtype__) if ros1 else ts.serialize_cdr(msg, Imu.__msgtype__)
+            w.write(conn, t_ns, raw)
+
+
+@needs_fit
+@pytest.mark.parametrize("ros1", [True, False], ids=["ros1", "ros2"])
+def test_analyze_rosbag(tmp_path, ros1):
+    pytest.importorskip("rosbags")
+    rate, n = 200.0, 40_000
+    bag = tmp_path / ("imu.bag" if ros1 else "imu_bag")
+    _write_bag(str(bag), ros1, n, rate, NG, NA, drop=(5000, 5001, 5002))
+    out = tmp_path / "o"
+    run("analyze", bag, "--no-plot", "--out", out, "--quiet")
+    doc = json.loads((out / "analysis.json").read_text())
+    assert doc["input"]["topic"] == "/imu0"
+    assert doc["timing"]["gap_count"] == 1 and doc["timing"]["dropped_samples"] == 3
+    assert doc["timing"]["rate_hz"] == pytest.approx(rate, rel=1e-9)
+    for c in doc["fit"]:
+        want = NG if c["sensor"] == "gyro" else NA
+        assert c["terms"]["N"]["value_si"] == pytest.approx(want, rel=0.06)
+    assert "rostopic: /imu0" in (out / "imu.yaml").read_text()
+
+
+def test_rosbag_without_rosbags_is_one_line(tmp_path):
+    try:
+        import rosbags  # noqa: F401
+        pytest.skip("rosbags is installed")
+    except ImportError:
+        pass
+    bag = tmp_path / "x.bag"
+    bag.write_bytes(b"#ROSBAG V2.0\n")
+    p = run("analyze", bag, "--out", tmp_path / "o", check=False)
+    assert p.returncode == 2
+    assert "pip install 'allanins[ros]'" in error_line(p)
