@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "allanins/allan.hpp"
@@ -276,6 +277,34 @@ TEST(SynthDeterminism, WhiteNoiseHasTheNormalDistributionIncludingTails) {
         EXPECT_NEAR(count / n, p, 5.0 * std::sqrt(p * (1 - p) / n) + 1e-7) << "z = " << z;
     }
     EXPECT_GT((y.array().abs() > 4.5).count(), 0);  // the tail beyond the base strip (R = 3.44) is reached
+}
+
+TEST(SynthDeterminism, ConcurrentCallsGiveTheSerialRecords) {
+    // Plans of new sizes are created while other threads execute theirs: FFTW's planner calls are
+    // serialised by the backend, plan execution runs in parallel.
+    const std::vector<Eigen::Index> sizes = {3001, 4096, 5000, 7777, 12000, 3001, 4096, 9999};
+    NoiseSpec s = all_terms();
+    std::vector<Eigen::VectorXd> serial, parallel(sizes.size());
+    std::vector<Eigen::MatrixXd> psd_serial, psd_parallel(sizes.size());
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+        serial.push_back(allanins::synthesize(sizes[i], kRate, s, 500 + i));
+        allanins::WelchOptions o;
+        o.segment_length = sizes[i] / 3;
+        psd_serial.push_back(allanins::welch_psd(serial.back(), kRate, o).psd);
+    }
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < sizes.size(); ++i)
+        threads.emplace_back([&, i] {
+            parallel[i] = allanins::synthesize(sizes[i], kRate, s, 500 + i);
+            allanins::WelchOptions o;
+            o.segment_length = sizes[i] / 3;
+            psd_parallel[i] = allanins::welch_psd(parallel[i], kRate, o).psd;
+        });
+    for (auto& t : threads) t.join();
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+        EXPECT_TRUE((serial[i].array() == parallel[i].array()).all()) << i;
+        EXPECT_TRUE((psd_serial[i].array() == psd_parallel[i].array()).all()) << i;
+    }
 }
 
 // ---- bad input ------------------------------------------------------------------------------------
