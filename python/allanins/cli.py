@@ -145,12 +145,67 @@ def allan_json(r, names: Sequence[str]) -> dict:
 # the error model (allanins.ins), behind one adapter
 
 
+class _CoreModel:
+    """The error model through the compiled bindings (``allanins._core``), for builds whose Python
+    layer (``allanins.ins``) is not there."""
+
+    def __init__(self, core):
+        self.core = core
+        self.SensorErrors = core.SensorErrors
+        self.ScaleFactorInput = core.ScaleFactorInput
+        self.SampledTrajectory = core.SampledTrajectory
+
+    def paper_trajectory(self):
+        return self.core.PaperTrajectory()
+
+    def propagate(self, trajectory, sensor, t_end, dt, mode):
+        return _CoreRun(self.core, trajectory, sensor, t_end, dt, mode)
+
+
+class _CoreRun:
+    """A propagation with the attributes the CLI reads: t, dV, dS, dalpha, at(times), budget(times)."""
+
+    def __init__(self, core, trajectory, sensor, t_end, dt, mode):
+        self.core, self.traj, self.sensor, self.t_end, self.dt, self.mode = core, trajectory, sensor, t_end, dt, mode
+        stride = max(1, int(round(t_end / dt)) // 2000)
+        t, x, _P = core.propagate(trajectory, sensor, float(t_end), float(dt), mode, stride)
+        self.t, self.x = np.asarray(t), np.asarray(x)
+        self.dV, self.dS, self.dalpha = self.x[:, 0:3], self.x[:, 3:6], self.x[:, 6:9]
+
+    def at(self, times):
+        """States at the given times (exact on grid times: the budget run evaluates them)."""
+        _names, _contrib, _sum, _rss, total = self.core.error_budget(self.traj, self.sensor, float(self.t_end),
+                                                                     float(self.dt), self.mode,
+                                                                     np.asarray(times, dtype=float))
+        return np.asarray(total)
+
+    def budget(self, times):
+        names, contrib, _sum, _rss, _total = self.core.error_budget(self.traj, self.sensor, float(self.t_end),
+                                                                    float(self.dt), self.mode,
+                                                                    np.asarray(times, dtype=float))
+
+        class _B:
+            pass
+
+        b = _B()
+        b.sources, b.contribution = list(names), [np.asarray(c) for c in contrib]
+        return b
+
+
 def _ins():
+    """The error model: ``allanins.ins`` when this build has it, else the compiled bindings."""
     try:
-        from . import ins  # noqa: F401  (the Python face of include/allanins/error_model.hpp)
-    except ImportError as e:
-        raise UserError(f"this build of allanins has no error model (allanins.ins: {e})") from None
-    return ins
+        from . import ins  # the Python face of include/allanins/error_model.hpp
+
+        if all(hasattr(ins, a) for a in ("propagate", "SensorErrors")):
+            return ins
+    except ImportError:
+        pass
+    from . import _core
+
+    if hasattr(_core, "propagate") and hasattr(_core, "SensorErrors"):
+        return _CoreModel(_core)
+    raise UserError("this build of allanins has no error model (no allanins.ins, no compiled propagate)")
 
 
 def paper_sensor_si() -> Dict[str, object]:
@@ -166,19 +221,35 @@ def paper_sensor_si() -> Dict[str, object]:
 
 
 def make_sensor(fields: Dict[str, object]):
-    ins = _ins()
-    return ins.SensorErrors(**fields)
+    """A SensorErrors object from SI fields (SensorErrors names; the scale-factor input by name)."""
+    model = _ins()
+    fields = dict(fields)
+    sfi = fields.pop("accel_scale_factor_input", None)
+    s = model.SensorErrors()
+    for k, v in fields.items():
+        setattr(s, k, np.asarray(v, dtype=float))
+    if sfi is not None:
+        enum = getattr(model, "ScaleFactorInput", None)
+        if enum is None:
+            from . import _core
+
+            enum = _core.ScaleFactorInput
+        s.accel_scale_factor_input = getattr(enum, sfi)
+    if hasattr(s, "validate"):
+        s.validate()
+    return s
 
 
 def paper_trajectory():
-    ins = _ins()
-    sc = ins.paper_scenario()
+    model = _ins()
+    if hasattr(model, "paper_trajectory"):
+        return model.paper_trajectory()
+    sc = model.paper_scenario()
     return getattr(sc, "trajectory", sc[0] if isinstance(sc, tuple) else sc)
 
 
 def run_propagation(trajectory, sensor, t_end: float, dt: float, mode: str):
-    ins = _ins()
-    return ins.propagate(trajectory, sensor, t_end=t_end, dt=dt, mode=mode)
+    return _ins().propagate(trajectory, sensor, t_end=t_end, dt=dt, mode=mode)
 
 
 def history(p) -> dict:
@@ -187,7 +258,8 @@ def history(p) -> dict:
 
 def states_at(p, times: Sequence[float]) -> np.ndarray:
     """n x 9 states (dV, dS, dalpha) at the given times."""
-    x = np.asarray(p.at(np.asarray(times, dtype=float)))
+    x = p.at(np.asarray(times, dtype=float))
+    x = np.asarray(getattr(x, "x", x))  # allanins.ins returns a StateTable
     return x.reshape(len(times), 9)
 
 
@@ -195,7 +267,9 @@ def budget_at(p, t: float):
     """(sources, n_sources x 9 contributions) at time t."""
     b = p.budget(times=[t]) if _accepts_times(p.budget) else p.budget()
     sources = list(b.sources)
-    contrib = [np.asarray(c).reshape(-1, 9)[-1] for c in b.contribution]
+    cs = b.contribution
+    cs = [cs[_source_name(x)] for x in sources] if isinstance(cs, dict) else list(cs)
+    contrib = [np.asarray(c).reshape(-1, 9)[-1] for c in cs]
     return sources, np.asarray(contrib)
 
 
@@ -426,20 +500,25 @@ def _demo(args: argparse.Namespace) -> int:
               "the trajectory only by its velocities and leaves frames, signs and the scale-factor input "
               "implicit. allanins adopts the reading that comes closest (MODEL.md section 4). How far it is:")
         print(text)
-        print(f"largest difference: {100 * worst:.1f} % (the covariance 1-sigma is smaller still: the envelope "
-              f"adds the sources with their signs and overstates the random walks)")
+        print(f"largest difference: {100 * worst:.1f} %. The covariance 1-sigma is the statistically correct "
+              f"answer of the same model: the envelope overstates the random walks (by 2/sqrt(3) for VRW) and adds "
+              f"the sources with their signs (on z they partly cancel).")
 
-        fitted_fields = _fields_from_coefficients(fit, list(_SENSORS), use_bounds=True)
-        fitted_fields.update({k: v for k, v in paper_sensor_si().items() if "scale_factor" in k})
-        study_fit = propagate_study(traj, make_sensor(fitted_fields), 600.0, 0.01, ("envelope", "covariance"),
-                                    [600.0], prog)
+        fitted = {}
+        for bounds in (False, True):
+            fields = _fields_from_coefficients(fit, list(_SENSORS), use_bounds=bounds)
+            fields.update({k: v for k, v in paper_sensor_si().items() if "scale_factor" in k})
+            fitted[bounds] = propagate_study(traj, make_sensor(fields), 600.0, 0.01, ("envelope", "covariance"),
+                                             [600.0], prog)
+        study_fit = fitted[True]
         print()
-        print("the same scenario with the coefficients fitted from the synthesized record (unresolved terms at "
-              "their upper bounds), position error at 600 s, m:")
+        print("the same scenario with the coefficients fitted from the synthesized record, position error at "
+              "600 s, m:")
         from .report import text_table
 
         rows = []
-        for label, st in (("article's coefficients", study), ("fitted coefficients", study_fit)):
+        for label, st in (("article's coefficients", study), ("fitted, resolved terms only", fitted[False]),
+                          ("fitted, unresolved terms at their bounds", fitted[True])):
             e = st["envelope"]["states"][-1]
             c = st["covariance"]["states"][-1]
             rows.append([label] + [f"{v:.2f}" for v in e[3:6]] + [f"{v:.2f}" for v in c[3:6]])
@@ -490,7 +569,8 @@ def _demo_finish(args, out, r, fit, slopes, N_si, B_si, n, rate, truth_eng, stud
                            "reproduces_table3_exactly": False,
                            "statement": "No reading of the article reproduces its published Table 3 exactly "
                                         "(MODEL.md section 4)."},
-        "fitted_sensor_scenario": None if study is None else {"propagation": _propagation_json(study_fit, [600.0])},
+        "fitted_sensor_scenario": None if study is None else {
+            "unresolved_terms_at_upper_bounds": {"propagation": _propagation_json(study_fit, [600.0])}},
         "files": plots + ["imu.yaml", "demo.json"],
     }
     write_json(out.path("demo.json"), doc)
