@@ -282,6 +282,10 @@ def _accepts_times(f) -> bool:
         return False
 
 
+def _m(v: float) -> str:
+    return f"{v:.2f}" if abs(v) >= 1.0 or v == 0.0 else f"{v:.3g}"
+
+
 def _position_table(times, env: Optional[np.ndarray], cov: Optional[np.ndarray]) -> str:
     from .report import text_table
 
@@ -293,9 +297,9 @@ def _position_table(times, env: Optional[np.ndarray], cov: Optional[np.ndarray])
     for i, t in enumerate(times):
         row = [f"{t:g}"]
         if env is not None:
-            row += [f"{v:.2f}" for v in env[i, 3:6]]
+            row += [_m(v) for v in env[i, 3:6]]
         if cov is not None:
-            row += [f"{v:.2f}" for v in cov[i, 3:6]]
+            row += [_m(v) for v in cov[i, 3:6]]
         rows.append(row)
     return text_table(header, rows)
 
@@ -312,15 +316,15 @@ def _budget_table(sources, contrib_env, contrib_cov, total_env, total_cov) -> st
     for i, s in enumerate(sources):
         row = [str(s)]
         if contrib_env is not None:
-            row += [f"{v:.2f}" for v in contrib_env[i, 3:6]]
+            row += [_m(v) for v in contrib_env[i, 3:6]]
         if contrib_cov is not None:
-            row += [f"{v:.2f}" for v in contrib_cov[i, 3:6]]
+            row += [_m(v) for v in contrib_cov[i, 3:6]]
         rows.append(row)
     row = ["total (envelope: signed sum; 1-sigma: rss)"]
     if contrib_env is not None:
-        row += [f"{v:.2f}" for v in total_env[3:6]]
+        row += [_m(v) for v in total_env[3:6]]
     if contrib_cov is not None:
-        row += [f"{v:.2f}" for v in total_cov[3:6]]
+        row += [_m(v) for v in total_cov[3:6]]
     rows.append(row)
     return text_table(header, rows)
 
@@ -521,7 +525,7 @@ def _demo(args: argparse.Namespace) -> int:
                           ("fitted, unresolved terms at their bounds", fitted[True])):
             e = st["envelope"]["states"][-1]
             c = st["covariance"]["states"][-1]
-            rows.append([label] + [f"{v:.2f}" for v in e[3:6]] + [f"{v:.2f}" for v in c[3:6]])
+            rows.append([label] + [_m(v) for v in e[3:6]] + [_m(v) for v in c[3:6]])
         print(text_table(["sensor", "envelope S_x", "S_y", "S_z", "1-sigma S_x", "S_y", "S_z"], rows))
 
         return _demo_finish(args, out, r, fit, slopes, N_si, B_si, n, rate, truth_eng, study, study_fit,
@@ -740,14 +744,23 @@ def _trajectory_from_file(path: str, ins):
     if missing:
         raise UserError(f"{path}: trajectory columns missing: {', '.join(missing)} (need t, fx fy fz [m/s^2], "
                         f"wx wy wz [rad/s], and qw qx qy qz or yaw pitch roll [deg])")
-    t = cols["t"]
-    f_b = np.column_stack([cols["fx"], cols["fy"], cols["fz"]])
-    w_b = np.column_stack([cols["wx"], cols["wy"], cols["wz"]])
+    def padded(a):
+        # Hold the last sample a hair past the end: the integrator's last sub-step can land a rounding
+        # error beyond t_end (t = u^2), which a sampled trajectory would reject.
+        a = np.asarray(a, dtype=float)
+        return np.concatenate([a, a[-1:]], axis=0)
+
+    t = np.asarray(cols["t"], dtype=float)
+    if t.size < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise UserError(f"{path}: the trajectory's times must be finite and increasing")
+    t = np.concatenate([t, [t[-1] + 1e-9 * max(1.0, abs(t[-1]))]])
+    f_b = padded(np.column_stack([cols["fx"], cols["fy"], cols["fz"]]))
+    w_b = padded(np.column_stack([cols["wx"], cols["wy"], cols["wz"]]))
     if all(k in cols for k in ("qw", "qx", "qy", "qz")):
-        q = np.column_stack([cols["qw"], cols["qx"], cols["qy"], cols["qz"]])
+        q = padded(np.column_stack([cols["qw"], cols["qx"], cols["qy"], cols["qz"]]))
         return ins.SampledTrajectory.from_quaternions(t, q, f_b, w_b)
     if all(k in cols for k in ("yaw", "pitch", "roll")):
-        e = np.column_stack([cols["yaw"], cols["pitch"], cols["roll"]]) * _DEG
+        e = padded(np.column_stack([cols["yaw"], cols["pitch"], cols["roll"]])) * _DEG
         return ins.SampledTrajectory.from_euler(t, e, f_b, w_b)
     raise UserError(f"{path}: give the attitude as qw qx qy qz or yaw pitch roll (deg)")
 

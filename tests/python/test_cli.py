@@ -251,6 +251,52 @@ def test_analyze_output_is_propagate_input(csv_record, tmp_path):
 
 
 @needs_ins
+@pytest.mark.parametrize("attitude", ["euler", "quaternion"])
+def test_propagate_trajectory_file(tmp_path, attitude):
+    """Level flight from a file and a constant gyro drift about z (horizontal, across track): tilt b t,
+    dV = g b t^2 / 2, dS = g b t^3 / 6 along x (MODEL.md section 5)."""
+    g, T = 9.80665, 300.0
+    t = np.linspace(0.0, T, 61)
+    path = tmp_path / "level.csv"
+    with open(path, "w") as fh:
+        if attitude == "euler":
+            fh.write("t,fx,fy,fz,wx,wy,wz,yaw,pitch,roll\n")
+            for ti in t:
+                fh.write(f"{ti},0,{g},0,0,0,0,0,0,0\n")
+        else:
+            fh.write("t,fx,fy,fz,wx,wy,wz,qw,qx,qy,qz\n")
+            for ti in t:
+                fh.write(f"{ti},0,{g},0,0,0,0,1,0,0,0\n")
+    b_deg_h = 0.5
+    s = tmp_path / "s.json"
+    s.write_text(json.dumps({"gyro": {"bias": {"value": [0, 0, b_deg_h], "unit": "deg/h"}}}))
+    out = tmp_path / "o"
+    run("propagate", "--sensor", s, "--trajectory", path, "--t-end", T, "--dt", 0.1, "--mode", "envelope",
+        "--times", "150,300", "--no-plot", "--out", out, "--quiet")
+    doc = json.loads((out / "propagation.json").read_text())
+    b = b_deg_h * DEG / 3600.0
+    dS = np.array(doc["propagation"]["envelope"]["dS_m"])
+    dV = np.array(doc["propagation"]["envelope"]["dV_m_per_s"])
+    da = np.array(doc["propagation"]["envelope"]["dalpha_rad"])
+    assert abs(dS[1, 0]) == pytest.approx(g * b * T ** 3 / 6.0, rel=1e-6)
+    assert abs(dV[0, 0]) == pytest.approx(g * b * 150.0 ** 2 / 2.0, rel=1e-6)
+    assert abs(da[1, 2]) == pytest.approx(b * T, rel=1e-9)
+    assert np.allclose(dS[:, 1:], 0.0, atol=1e-9)
+
+
+@needs_ins
+def test_propagate_paper_sensor_matches_the_example(tmp_path):
+    out = tmp_path / "o"
+    p = run("propagate", "--sensor", "paper", "--no-plot", "--out", out, "--quiet")
+    assert "gyro_arw" in p.stdout and "accel_bias_instability" in p.stdout
+    doc = json.loads((out / "propagation.json").read_text())
+    env = np.array(doc["propagation"]["envelope"]["dS_m"])
+    assert doc["propagation"]["envelope"]["times_s"] == [100.0, 200.0, 300.0, 400.0, 500.0, 600.0]
+    np.testing.assert_allclose(env[0], [-32.63, -32.40, -29.85], atol=0.01)
+    np.testing.assert_allclose(env[-1], [-1091.85, -868.63, -643.96], atol=0.01)
+
+
+@needs_ins
 def test_propagate_bad_sensor_file(tmp_path):
     s = tmp_path / "s.json"
     s.write_text(json.dumps({"gyro": {"N": {"value": 0.1, "unit": "m/s"}}}))
