@@ -607,7 +607,7 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
             e0g = T->c_g;
             if (T->gyro_matrix) e0g.noalias() += T->A_g * s.omega_b;
         }
-        void forcing(Scalar u) {
+        EIGEN_STRONG_INLINE void forcing(Scalar u) {
             if (u == cached_u) return;
             cached_u = u;
             const Scalar t = u * u, two_u = Scalar(2) * u;
@@ -620,7 +620,7 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
                 qA.noalias() = C * (two_u * (e0g + t * Rg + u * Kg) + Ng);
             }
         }
-        St operator()(Scalar u, const St& x) {
+        EIGEN_STRONG_INLINE St operator()(Scalar u, const St& x) {
             forcing(u);
             const Scalar two_u = Scalar(2) * u;
             return {two_u * x.A.cross(f_g) + qV, two_u * x.V, qA};
@@ -1154,34 +1154,51 @@ void propagate_increments(const Trajectory<Scalar>& traj, const PropagationOptio
     ALLANINS_CHECK(dtheta_b.allFinite() && dv_b.allFinite(), "propagate_increments: increments must be finite");
     using V9 = Vector9<Scalar>;
     using V3 = detail::ins_vec3<Scalar>;
-    const Scalar t_start = traj.t_begin(), dt = opt.dt;
-    V3 rate_g, rate_a;
-    Scalar cached_t = std::numeric_limits<Scalar>::quiet_NaN();
-    detail::ins_mat3<Scalar> C;
-    V3 f_g;
-    auto rhs = [&](Scalar t, const V9& x) -> V9 {
-        if (!(t == cached_t)) {
-            const TrajectorySample<Scalar> s = traj.sample(t_start + t);
+    using St = detail::ins_state<Scalar>;
+    struct Rhs {
+        const Trajectory<Scalar>* traj;
+        Scalar t_start;
+        bool constant;
+        detail::ins_mat3<Scalar> C = detail::ins_mat3<Scalar>::Identity();
+        V3 f_g = V3::Zero(), rate_a_g = V3::Zero(), rate_g_g = V3::Zero();  // rates rotated to g
+        V3 rate_a = V3::Zero(), rate_g = V3::Zero();                        // body rates of this tick
+        Scalar cached_t = std::numeric_limits<Scalar>::quiet_NaN();
+        void sample(Scalar t) {
+            const TrajectorySample<Scalar> s = traj->sample(t_start + t);
             C = s.C_gb;
             f_g.noalias() = s.C_gb * s.f_b;
-            cached_t = t;
         }
-        V9 d;
-        d.template segment<3>(0) = x.template segment<3>(6).cross(f_g) - C * rate_a;
-        d.template segment<3>(3) = x.template segment<3>(0);
-        d.template segment<3>(6) = C * rate_g;
-        return d;
+        St operator()(Scalar t, const St& x) {
+            if (!constant && !(t == cached_t)) {
+                sample(t);
+                rate_a_g.noalias() = C * rate_a;
+                rate_g_g.noalias() = C * rate_g;
+                cached_t = t;
+            }
+            return {x.A.cross(f_g) - rate_a_g, x.V, rate_g_g};
+        }
     };
-    V9 x = V9::Zero();
-    observer(std::size_t(0), Scalar(0), static_cast<const V9&>(x));
+    Rhs rhs{&traj, traj.t_begin(), traj.inputs_constant()};
+    if (rhs.constant) rhs.sample(Scalar(0));
+    const Scalar dt = opt.dt, inv_dt = Scalar(1) / opt.dt;
+    St x{V3::Zero(), V3::Zero(), V3::Zero()};
+    V9 y = V9::Zero();
+    observer(std::size_t(0), Scalar(0), static_cast<const V9&>(y));
     Scalar t = Scalar(0);
     for (std::size_t k = 0; k < n; ++k) {
-        rate_g = dtheta_b.row(static_cast<Eigen::Index>(k)).transpose() / dt;
-        rate_a = dv_b.row(static_cast<Eigen::Index>(k)).transpose() / dt;
+        rhs.rate_g = dtheta_b.row(static_cast<Eigen::Index>(k)).transpose() * inv_dt;
+        rhs.rate_a = dv_b.row(static_cast<Eigen::Index>(k)).transpose() * inv_dt;
+        if (rhs.constant) {
+            rhs.rate_a_g.noalias() = rhs.C * rhs.rate_a;
+            rhs.rate_g_g.noalias() = rhs.C * rhs.rate_g;
+        } else {
+            rhs.cached_t = std::numeric_limits<Scalar>::quiet_NaN();  // new tick: new rates
+        }
         const Scalar h = static_cast<Scalar>(k + 1) * dt - t;
         x = rk4_step(rhs, t, x, h);
         t = t + h;
-        observer(k + 1, t, static_cast<const V9&>(x));
+        y << x.V, x.S, x.A;
+        observer(k + 1, t, static_cast<const V9&>(y));
     }
 }
 

@@ -291,10 +291,14 @@ public:
         return SampledTrajectory(t, std::move(q), f_b, omega_b, g);
     }
 
-    /// @throws allanins::invalid_argument if t lies outside [t_begin(), t_end()].
+    /// @throws allanins::invalid_argument if t lies outside [t_begin(), t_end()] (by more than a few
+    /// rounding errors, which are clamped).
     TrajectorySample<Scalar> sample(Scalar t) const override {
-        ALLANINS_CHECK(t >= t_.front() && t <= t_.back(), "SampledTrajectory: time ", t,
+        const Scalar slack = Scalar(64) * std::numeric_limits<Scalar>::epsilon() *
+                             std::max({Scalar(1), std::abs(t_.front()), std::abs(t_.back())});
+        ALLANINS_CHECK(t >= t_.front() - slack && t <= t_.back() + slack, "SampledTrajectory: time ", t,
                        " s is outside the samples' range [", t_.front(), ", ", t_.back(), "] s");
+        t = std::min(std::max(t, t_.front()), t_.back());
         auto it = std::upper_bound(t_.begin(), t_.end(), t);
         std::size_t i1 = static_cast<std::size_t>(it - t_.begin());
         if (i1 >= t_.size()) i1 = t_.size() - 1;

@@ -21,3 +21,11 @@ if hasattr(_core_module, "synthesize"):  # built with FFTW: the compiled spectra
         "synthesize", "psd", "PsdResult", "psd_model", "psd_level_white", "psd_level_flicker", "psd_level_rrw",
         "psd_level_quantization", "N_from_psd", "B_from_psd", "K_from_psd",
     ]
+
+from .ins import (CoordinatedTurnTrajectory, ErrorBudget, LevelFlightTrajectory, PaperTrajectory, Propagation,
+                  SampledTrajectory, ScaleFactorInput, SensorErrors, Trajectory, allowance, monte_carlo,
+                  paper_scenario, propagate, propagate_increments)
+
+__all__ += ["Trajectory", "PaperTrajectory", "LevelFlightTrajectory", "CoordinatedTurnTrajectory", "SampledTrajectory",
+            "ScaleFactorInput", "SensorErrors", "paper_scenario", "propagate", "Propagation", "ErrorBudget",
+            "allowance", "monte_carlo", "propagate_increments"]

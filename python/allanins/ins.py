@@ -1,0 +1,678 @@
+"""Strapdown INS error propagation: sensor errors -> navigation errors (MODEL.md sections 3-5).
+
+The nine error states are the velocity error ``dV`` (m/s), the position error ``dS`` (m) and the small
+attitude error ``dalpha`` (rad), all in the geographic frame (x north / along track, y up, z east; see
+``docs/conventions.md``). Two modes:
+
+``"envelope"``
+    the article's deterministic model: every source's response added with its sign, random walks
+    replaced by their 1-sigma envelope (``n sqrt(t)``).
+``"covariance"``
+    the true 1-sigma of the same linear model when VRW / ARW / rate random walks are white noise and
+    the systematic errors random constants of 1-sigma equal to their values.
+
+Everything is SI. :meth:`SensorErrors.from_engineering` takes the engineering units of the data
+sheets with the unit in each argument's name.
+
+Examples
+--------
+>>> import allanins
+>>> traj, sensor = allanins.paper_scenario()
+>>> r = allanins.propagate(traj, sensor, t_end=600.0, dt=0.01)
+>>> r.at([100.0, 600.0]).dS            # doctest: +SKIP
+>>> r.budget().table()                 # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Dict, Iterable, List, NamedTuple, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+
+__all__ = [
+    "Trajectory", "PaperTrajectory", "LevelFlightTrajectory", "CoordinatedTurnTrajectory", "SampledTrajectory",
+    "ScaleFactorInput", "SensorErrors", "PaperScenario", "paper_scenario", "propagate", "Propagation",
+    "StateTable", "ErrorBudget", "Allowance", "allowance", "MonteCarloResult", "monte_carlo",
+    "propagate_increments", "ERROR_SOURCES",
+]
+
+Trajectory = _core.Trajectory
+PaperTrajectory = _core.PaperTrajectory
+LevelFlightTrajectory = _core.LevelFlightTrajectory
+CoordinatedTurnTrajectory = _core.CoordinatedTurnTrajectory
+SampledTrajectory = _core.SampledTrajectory
+ScaleFactorInput = _core.ScaleFactorInput
+
+#: Names of the sensor error sources, in budget order.
+ERROR_SOURCES: List[str] = list(_core.error_source_names())
+
+_FIELDS = ERROR_SOURCES  # the SensorErrors field of each source has the source's name
+_MODES = ("envelope", "covariance")
+
+# Unit conversions (MODEL.md section 2)
+_DEG = math.pi / 180.0
+_DEG_PER_SQRT_H = _DEG / 60.0          # deg/sqrt(h) -> rad/sqrt(s)
+_PER_SQRT_H = 1.0 / 60.0               # x/sqrt(h) -> x/sqrt(s)
+_DEG_PER_H = _DEG / 3600.0             # deg/h -> rad/s
+_ARCMIN = _DEG / 60.0
+_ARCSEC = _DEG / 3600.0
+
+
+def _check_real(value, name: str, positive: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    v = float(value)
+    if not math.isfinite(v) or (positive and v <= 0.0):
+        raise ValueError(f"{name} must be finite{' and > 0' if positive else ''}, got {value!r}")
+    return v
+
+
+def _check_mode(mode) -> str:
+    if not isinstance(mode, str):
+        raise TypeError(f"mode must be a string ('envelope' or 'covariance'), got {type(mode).__name__}")
+    if mode not in _MODES:
+        raise ValueError(f"mode must be 'envelope' or 'covariance', got {mode!r}")
+    return mode
+
+
+def _check_trajectory(trajectory) -> None:
+    if not isinstance(trajectory, _core.Trajectory):
+        raise TypeError(f"trajectory must be an allanins Trajectory (PaperTrajectory, LevelFlightTrajectory, "
+                        f"CoordinatedTurnTrajectory, SampledTrajectory), got {type(trajectory).__name__}")
+
+
+def _check_sensor(sensor) -> None:
+    if not isinstance(sensor, _core.SensorErrors):
+        raise TypeError(f"sensor must be allanins.SensorErrors, got {type(sensor).__name__}")
+
+
+def _axes3(value, name: str, scale: float) -> np.ndarray:
+    """A scalar (same on every axis) or 3 values, times scale."""
+    a = np.asarray(value, dtype=float)
+    if a.ndim == 0:
+        a = np.full(3, float(a))
+    if a.shape != (3,):
+        raise ValueError(f"{name} must be a number or 3 values (x, y, z), got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {a}")
+    return a * scale
+
+
+def _matrix3(value, name: str, scale: float, diagonal_from_scalar: bool) -> np.ndarray:
+    a = np.asarray(value, dtype=float)
+    if a.ndim == 0 and diagonal_from_scalar:
+        a = np.eye(3) * float(a)
+    elif a.shape == (3,) and diagonal_from_scalar:
+        a = np.diag(a)
+    if a.shape != (3, 3):
+        raise ValueError(f"{name} must be {'a number, 3 values or ' if diagonal_from_scalar else ''}"
+                         f"a 3x3 matrix, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite")
+    return a * scale
+
+
+class SensorErrors(_core.SensorErrors):
+    """Sensor errors of one IMU, SI units, body (sensor) axes; every field defaults to zero.
+
+    Fields (each a writable numpy view; ``s.gyro_arw[2] = 1e-5`` changes the object):
+
+    ========================== ======================= ==========================================
+    field                      unit                    meaning
+    ========================== ======================= ==========================================
+    accel_scale_factor         -  (3x3)                dK, row i = errors of accelerometer i
+    accel_misalignment         rad (3x3, 0 diagonal)   misalignment / non-orthogonality
+    accel_bias                 m/s^2                   constant (systematic) bias
+    accel_bias_instability     m/s^2                   bias instability B
+    accel_trend                m/s^3                   rate ramp R
+    accel_vrw                  m/s/sqrt(s)             velocity random walk N
+    accel_rrw                  m/s^2/sqrt(s)           rate random walk K
+    accel_quantization         m/s                     velocity quantization Q
+    gyro_scale_factor          -  (3x3)                dC
+    gyro_misalignment          rad (3x3, 0 diagonal)   misalignment / non-orthogonality
+    gyro_bias                  rad/s                   constant drift
+    gyro_bias_instability      rad/s                   bias instability B
+    gyro_trend                 rad/s^2                 rate ramp R
+    gyro_arw                   rad/sqrt(s)             angle random walk N
+    gyro_rrw                   rad/s/sqrt(s)           rate random walk K
+    gyro_quantization          rad                     angle quantization Q
+    ========================== ======================= ==========================================
+
+    ``accel_scale_factor_input`` says what dK multiplies: ``ScaleFactorInput.specific_force`` (default)
+    or ``ScaleFactorInput.kinematic_acceleration`` (the paper scenario).
+
+    Parameters
+    ----------
+    **fields
+        Any of the fields above in SI: a number (same on every axis), 3 values, or a 3x3 matrix for the
+        scale factors and misalignments.
+    """
+
+    def __init__(self, **fields) -> None:
+        super().__init__()
+        for name, value in fields.items():
+            self._set_si(name, value)
+
+    def _set_si(self, name: str, value) -> None:
+        if name == "accel_scale_factor_input":
+            if not isinstance(value, _core.ScaleFactorInput):
+                raise TypeError(f"accel_scale_factor_input must be a ScaleFactorInput, got {type(value).__name__}")
+            self.accel_scale_factor_input = value
+            return
+        if name not in _FIELDS:
+            raise TypeError(f"unknown sensor error field {name!r}; known: {', '.join(_FIELDS)}")
+        if name.endswith("scale_factor"):
+            setattr(self, name, _matrix3(value, name, 1.0, True))
+        elif name.endswith("misalignment"):
+            setattr(self, name, _matrix3(value, name, 1.0, False))
+        else:
+            setattr(self, name, _axes3(value, name, 1.0))
+
+    @classmethod
+    def from_engineering(
+        cls,
+        *,
+        arw_deg_per_sqrt_h=None,
+        vrw_m_per_s_per_sqrt_h=None,
+        gyro_bias_instability_deg_per_h=None,
+        accel_bias_instability_m_per_s2=None,
+        gyro_bias_deg_per_h=None,
+        accel_bias_m_per_s2=None,
+        gyro_scale_factor_percent=None,
+        accel_scale_factor_percent=None,
+        gyro_misalignment_arcmin=None,
+        accel_misalignment_arcmin=None,
+        gyro_rrw_deg_per_h_per_sqrt_h=None,
+        accel_rrw_m_per_s2_per_sqrt_h=None,
+        gyro_trend_deg_per_h2=None,
+        accel_trend_m_per_s3=None,
+        gyro_quantization_arcsec=None,
+        accel_quantization_m_per_s=None,
+        accel_scale_factor_input: Optional["_core.ScaleFactorInput"] = None,
+    ) -> "SensorErrors":
+        """Sensor errors from data-sheet units (converted to SI as in MODEL.md section 2).
+
+        Each argument is a number (the same on every axis) or 3 values (x, y, z); the scale factors may
+        also be a 3x3 matrix (percent), the misalignments must be a 3x3 matrix with a zero diagonal
+        (arcmin). Omitted arguments are zero.
+
+        Parameters
+        ----------
+        arw_deg_per_sqrt_h : angle random walk, deg/sqrt(h).
+        vrw_m_per_s_per_sqrt_h : velocity random walk, m/s/sqrt(h).
+        gyro_bias_instability_deg_per_h : gyro bias instability, deg/h.
+        accel_bias_instability_m_per_s2 : accelerometer bias instability, m/s^2.
+        gyro_bias_deg_per_h : constant gyro drift, deg/h.
+        accel_bias_m_per_s2 : constant accelerometer bias, m/s^2.
+        gyro_scale_factor_percent, accel_scale_factor_percent : scale-factor error, % (0.1 = 1e-3).
+        gyro_misalignment_arcmin, accel_misalignment_arcmin : 3x3 off-diagonal misalignment, arcmin.
+        gyro_rrw_deg_per_h_per_sqrt_h : gyro rate random walk, deg/h/sqrt(h).
+        accel_rrw_m_per_s2_per_sqrt_h : accelerometer rate random walk, m/s^2/sqrt(h).
+        gyro_trend_deg_per_h2 : gyro rate ramp, deg/h^2.
+        accel_trend_m_per_s3 : accelerometer rate ramp, m/s^3.
+        gyro_quantization_arcsec : angle quantization, arcsec.
+        accel_quantization_m_per_s : velocity quantization, m/s.
+        accel_scale_factor_input : ScaleFactorInput, default specific_force.
+
+        Returns
+        -------
+        SensorErrors
+
+        Raises
+        ------
+        ValueError
+            for a wrong shape, a non-finite value or a negative noise coefficient (naming the argument).
+        """
+        s = cls()
+        vec = [
+            ("gyro_arw", arw_deg_per_sqrt_h, "arw_deg_per_sqrt_h", _DEG_PER_SQRT_H),
+            ("accel_vrw", vrw_m_per_s_per_sqrt_h, "vrw_m_per_s_per_sqrt_h", _PER_SQRT_H),
+            ("gyro_bias_instability", gyro_bias_instability_deg_per_h, "gyro_bias_instability_deg_per_h", _DEG_PER_H),
+            ("accel_bias_instability", accel_bias_instability_m_per_s2, "accel_bias_instability_m_per_s2", 1.0),
+            ("gyro_bias", gyro_bias_deg_per_h, "gyro_bias_deg_per_h", _DEG_PER_H),
+            ("accel_bias", accel_bias_m_per_s2, "accel_bias_m_per_s2", 1.0),
+            ("gyro_rrw", gyro_rrw_deg_per_h_per_sqrt_h, "gyro_rrw_deg_per_h_per_sqrt_h", _DEG_PER_H * _PER_SQRT_H),
+            ("accel_rrw", accel_rrw_m_per_s2_per_sqrt_h, "accel_rrw_m_per_s2_per_sqrt_h", _PER_SQRT_H),
+            ("gyro_trend", gyro_trend_deg_per_h2, "gyro_trend_deg_per_h2", _DEG / 3600.0**2),
+            ("accel_trend", accel_trend_m_per_s3, "accel_trend_m_per_s3", 1.0),
+            ("gyro_quantization", gyro_quantization_arcsec, "gyro_quantization_arcsec", _ARCSEC),
+            ("accel_quantization", accel_quantization_m_per_s, "accel_quantization_m_per_s", 1.0),
+        ]
+        nonneg = {"gyro_arw", "accel_vrw", "gyro_bias_instability", "accel_bias_instability", "gyro_rrw",
+                  "accel_rrw", "gyro_quantization", "accel_quantization"}
+        for field, value, arg, scale in vec:
+            if value is None:
+                continue
+            v = _axes3(value, arg, scale)
+            if field in nonneg and np.any(v < 0):
+                raise ValueError(f"{arg} must be >= 0, got {value!r}")
+            setattr(s, field, v)
+        for field, value, arg, scale, diag in [
+            ("gyro_scale_factor", gyro_scale_factor_percent, "gyro_scale_factor_percent", 0.01, True),
+            ("accel_scale_factor", accel_scale_factor_percent, "accel_scale_factor_percent", 0.01, True),
+            ("gyro_misalignment", gyro_misalignment_arcmin, "gyro_misalignment_arcmin", _ARCMIN, False),
+            ("accel_misalignment", accel_misalignment_arcmin, "accel_misalignment_arcmin", _ARCMIN, False),
+        ]:
+            if value is None:
+                continue
+            m = _matrix3(value, arg, scale, diag)
+            if not diag and np.any(np.diag(m) != 0):
+                raise ValueError(f"{arg} must have a zero diagonal (axis scale errors go in the scale factor)")
+            setattr(s, field, m)
+        if accel_scale_factor_input is not None:
+            s._set_si("accel_scale_factor_input", accel_scale_factor_input)
+        s.validate()
+        return s
+
+    @classmethod
+    def _from_core(cls, core: "_core.SensorErrors") -> "SensorErrors":
+        s = cls()
+        for f in _FIELDS:
+            setattr(s, f, np.array(getattr(core, f)))
+        s.accel_scale_factor_input = core.accel_scale_factor_input
+        return s
+
+    def copy(self) -> "SensorErrors":
+        """An independent copy."""
+        return SensorErrors._from_core(self)
+
+    def only(self, source: str, factor: float = 1.0) -> "SensorErrors":
+        """A copy keeping only ``source`` (one of :data:`ERROR_SOURCES`), multiplied by ``factor``."""
+        return SensorErrors._from_core(super().only(source, float(factor)))
+
+    def scaled(self, source: str, factor: float) -> "SensorErrors":
+        """A copy with ``source`` multiplied by ``factor``."""
+        return SensorErrors._from_core(super().scaled(source, float(factor)))
+
+    def to_dict(self) -> Dict[str, np.ndarray]:
+        """The SI fields as a dict of numpy arrays (copies)."""
+        return {f: np.array(getattr(self, f)) for f in _FIELDS}
+
+    def __reduce__(self):
+        return (_rebuild_sensor, (self.to_dict(), int(self.accel_scale_factor_input)))
+
+    def __repr__(self) -> str:
+        active = [f for f in _FIELDS if not self.is_zero(f)]
+        parts = []
+        for f in active:
+            v = np.array(getattr(self, f))
+            parts.append(f"{f}={np.array2string(v if v.ndim == 1 else v, precision=4, separator=',')}")
+        return "SensorErrors(" + ", ".join(parts) + ")" if parts else "SensorErrors()"
+
+
+def _rebuild_sensor(fields, sf_input):
+    s = SensorErrors(**fields)
+    s.accel_scale_factor_input = _core.ScaleFactorInput(sf_input)
+    return s
+
+
+class PaperScenario(NamedTuple):
+    """The article's scenario: ``trajectory, sensor = allanins.paper_scenario()``."""
+
+    trajectory: "_core.PaperTrajectory"
+    sensor: SensorErrors
+
+
+def paper_scenario(g: float = 9.80665) -> PaperScenario:
+    """The article's trajectory and sensor errors (MODEL.md sections 2 and 4), as modifiable objects.
+
+    The trajectory: body axes aligned with the geographic axes, Vx 350 -> 50 m/s, Vy 10 -> 70 m/s over
+    600 s, specific force (-0.5, 0.1 + g, 0) m/s^2. The sensor errors: Table 2 bias instabilities and
+    VRW / ARW, scale factors 0.1 % on every axis acting on the kinematic acceleration.
+
+    Parameters
+    ----------
+    g : float
+        Gravity magnitude, m/s^2.
+
+    Returns
+    -------
+    PaperScenario
+        ``(trajectory, sensor)``.
+    """
+    return PaperScenario(_core.PaperTrajectory(_check_real(g, "g")), SensorErrors._from_core(_core.paper_sensor_errors()))
+
+
+class StateTable:
+    """States at chosen times: ``t`` (n,), ``dV``, ``dS``, ``dalpha`` (n x 3, SI), ``x`` (n x 9)."""
+
+    def __init__(self, t: np.ndarray, x: np.ndarray, mode: str) -> None:
+        self.t = t
+        self.x = x
+        self.mode = mode
+
+    @property
+    def dV(self) -> np.ndarray:
+        """Velocity error, m/s (covariance mode: 1-sigma)."""
+        return self.x[:, 0:3]
+
+    @property
+    def dS(self) -> np.ndarray:
+        """Position error, m."""
+        return self.x[:, 3:6]
+
+    @property
+    def dalpha(self) -> np.ndarray:
+        """Attitude error, rad."""
+        return self.x[:, 6:9]
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def __repr__(self) -> str:
+        head = f"{'t, s':>8} {'dS_x, m':>12} {'dS_y, m':>12} {'dS_z, m':>12}"
+        rows = [f"{t:8.1f} {s[0]:12.3f} {s[1]:12.3f} {s[2]:12.3f}" for t, s in zip(self.t, self.dS)]
+        return f"StateTable(mode={self.mode!r})\n" + "\n".join([head] + rows)
+
+
+def _times_array(times, name: str = "times") -> np.ndarray:
+    a = np.atleast_1d(np.asarray(times, dtype=float))
+    if a.ndim != 1 or a.size == 0:
+        raise ValueError(f"{name} must be a number or a non-empty 1-D sequence of times in s")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {a}")
+    return a
+
+
+class Propagation:
+    """Result of :func:`propagate`.
+
+    Attributes
+    ----------
+    t : ndarray (n,)
+        Times since start, s.
+    x : ndarray (n, 9)
+        States (envelope: signed; covariance: 1-sigma): dV (m/s), dS (m), dalpha (rad).
+    dV, dS, dalpha : ndarray (n, 3)
+        Views of ``x``.
+    P_end : ndarray (9, 9)
+        Covariance mode: the full covariance at the last time.
+    mode : str
+    """
+
+    def __init__(self, trajectory, sensor, t_end: float, dt: float, mode: str, t, x, P_end) -> None:
+        self.trajectory = trajectory
+        self.sensor = sensor
+        self.t_end = t_end
+        self.dt = dt
+        self.mode = mode
+        self.t = np.asarray(t)
+        self.x = np.asarray(x)
+        self.P_end = np.asarray(P_end)
+
+    @property
+    def dV(self) -> np.ndarray:
+        """Velocity error history (n x 3), m/s."""
+        return self.x[:, 0:3]
+
+    @property
+    def dS(self) -> np.ndarray:
+        """Position error history (n x 3), m."""
+        return self.x[:, 3:6]
+
+    @property
+    def dalpha(self) -> np.ndarray:
+        """Attitude error history (n x 3), rad."""
+        return self.x[:, 6:9]
+
+    def at(self, times: Union[float, Sequence[float]]) -> StateTable:
+        """The states at ``times`` (s), linearly interpolated between stored times (exact on the grid).
+
+        Raises
+        ------
+        ValueError
+            for a time outside [0, t_end].
+        """
+        ts = _times_array(times)
+        lo, hi = self.t[0], self.t[-1]
+        eps = 1e-9 * max(1.0, abs(hi))
+        bad = ts[(ts < lo - eps) | (ts > hi + eps)]
+        if bad.size:
+            raise ValueError(f"time {bad[0]!r} s is outside the propagated range [{lo}, {hi}] s")
+        x = np.column_stack([np.interp(ts, self.t, self.x[:, c]) for c in range(9)])
+        return StateTable(ts, x, self.mode)
+
+    def budget(self, times: Optional[Union[float, Sequence[float]]] = None) -> "ErrorBudget":
+        """Error budget at ``times`` (default: the last time): each non-zero source alone.
+
+        Returns
+        -------
+        ErrorBudget
+        """
+        ts = np.array([self.t_end]) if times is None else _times_array(times)
+        names, contrib, ssum, rss, total = _core.error_budget(self.trajectory, self.sensor, self.t_end, self.dt,
+                                                              self.mode, ts)
+        return ErrorBudget(self.mode, ts, list(names), {n: np.asarray(c) for n, c in zip(names, contrib)},
+                           np.asarray(ssum), np.asarray(rss), np.asarray(total))
+
+    def __repr__(self) -> str:
+        return (f"Propagation(mode={self.mode!r}, t_end={self.t_end} s, dt={self.dt} s, {len(self.t)} rows, "
+                f"dS(t_end)={np.array2string(self.dS[-1], precision=3)} m)")
+
+
+def propagate(trajectory, sensor, t_end: float = 600.0, dt: float = 0.01, mode: str = "envelope",
+              stride: int = 1) -> Propagation:
+    """Propagate the nine error states along a trajectory.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        e.g. ``paper_scenario().trajectory``, ``LevelFlightTrajectory(200.0)``, a ``SampledTrajectory``.
+    sensor : SensorErrors
+        SI sensor errors.
+    t_end : float
+        Duration, s (a whole number of steps).
+    dt : float
+        Step, s (the article: 0.01 s).
+    mode : {"envelope", "covariance"}
+        The article's deterministic envelope, or the true 1-sigma.
+    stride : int
+        Keep every ``stride``-th step (and the last).
+
+    Returns
+    -------
+    Propagation
+
+    Raises
+    ------
+    TypeError
+        for a trajectory or sensor of the wrong type, or non-numeric times.
+    ValueError
+        for an unknown mode, a bad grid or invalid sensor errors (the message names the value).
+    """
+    _check_trajectory(trajectory)
+    _check_sensor(sensor)
+    t_end = _check_real(t_end, "t_end", positive=True)
+    dt = _check_real(dt, "dt", positive=True)
+    mode = _check_mode(mode)
+    if isinstance(stride, bool) or not isinstance(stride, numbers.Integral) or stride < 1:
+        raise ValueError(f"stride must be an integer >= 1, got {stride!r}")
+    t, x, P = _core.propagate(trajectory, sensor, t_end, dt, mode, int(stride))
+    return Propagation(trajectory, sensor, t_end, dt, mode, t, x, P)
+
+
+class ErrorBudget:
+    """Each non-zero source's own contribution at chosen times.
+
+    Attributes
+    ----------
+    mode : str
+    times : ndarray (n,)
+    sources : list of str
+    contribution : dict name -> ndarray (n, 9)
+        envelope: signed states of that source alone; covariance: its 1-sigma.
+    sum : ndarray (n, 9)
+        envelope: the signed sum (equals ``total`` to rounding); covariance: the linear sum of 1-sigmas.
+    rss : ndarray (n, 9)
+        root-sum-square of the contributions (covariance: the total 1-sigma).
+    total : ndarray (n, 9)
+        the full run.
+    """
+
+    def __init__(self, mode, times, sources, contribution, ssum, rss, total) -> None:
+        self.mode = mode
+        self.times = times
+        self.sources = sources
+        self.contribution = contribution
+        self.sum = ssum
+        self.rss = rss
+        self.total = total
+
+    def position(self, source: str) -> np.ndarray:
+        """Position contribution (n x 3, m) of one source."""
+        if source not in self.contribution:
+            raise ValueError(f"source {source!r} is not in this budget; sources: {', '.join(self.sources)}")
+        return self.contribution[source][:, 3:6]
+
+    def table(self, index: int = -1) -> str:
+        """A text table of the position contributions at ``times[index]``."""
+        t = self.times[index]
+        lines = [f"error budget ({self.mode}) at t = {t:g} s: position, m",
+                 f"{'source':<26} {'dS_x':>11} {'dS_y':>11} {'dS_z':>11}"]
+        for s in self.sources:
+            p = self.contribution[s][index, 3:6]
+            lines.append(f"{s:<26} {p[0]:11.3f} {p[1]:11.3f} {p[2]:11.3f}")
+        for label, arr in (("signed sum" if self.mode == "envelope" else "linear sum", self.sum),
+                           ("root-sum-square", self.rss), ("full run", self.total)):
+            p = arr[index, 3:6]
+            lines.append(f"{label:<26} {p[0]:11.3f} {p[1]:11.3f} {p[2]:11.3f}")
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        return self.table()
+
+
+class Allowance:
+    """Answer to the inverse question (see :func:`allowance`).
+
+    Attributes
+    ----------
+    factor : dict name -> float
+        largest factor for that source alone (> 1 may grow, < 1 must shrink; inf: no effect; nan: the
+        limit is not met even without it).
+    current : float
+        the position-error measure of the full run, m.
+    common_factor : float
+        factor for all sources together (limit / current).
+    """
+
+    def __init__(self, mode, time, limit, factor, current, common_factor) -> None:
+        self.mode = mode
+        self.time = time
+        self.limit = limit
+        self.factor = factor
+        self.current = current
+        self.common_factor = common_factor
+
+    def __repr__(self) -> str:
+        lines = [f"Allowance({self.mode}): limit {self.limit:g} m at t = {self.time:g} s, now {self.current:.3f} m, "
+                 f"all sources x{self.common_factor:.4g}"]
+        lines += [f"  {k:<26} x{v:.4g}" for k, v in self.factor.items()]
+        return "\n".join(lines)
+
+
+def allowance(trajectory, sensor, limit: float, time: float = 600.0, t_end: Optional[float] = None,
+              dt: float = 0.01, mode: str = "envelope",
+              axes: Union[str, Sequence[float]] = "3d") -> Allowance:
+    """For a position-error limit at ``time``, the factor by which each source may grow or must shrink.
+
+    Parameters
+    ----------
+    limit : float
+        Position-error limit, m.
+    time : float
+        T, s.
+    t_end : float, optional
+        Duration of the run (default: ``time``).
+    axes : {"3d", "horizontal"} or 3 weights
+        The measure sqrt(sum w_i dS_i^2): 3-D (1, 1, 1), horizontal (1, 0, 1) or given weights.
+
+    Returns
+    -------
+    Allowance
+    """
+    _check_trajectory(trajectory)
+    _check_sensor(sensor)
+    limit = _check_real(limit, "limit", positive=True)
+    time = _check_real(time, "time", positive=True)
+    t_end = time if t_end is None else _check_real(t_end, "t_end", positive=True)
+    dt = _check_real(dt, "dt", positive=True)
+    mode = _check_mode(mode)
+    if isinstance(axes, str):
+        table = {"3d": (1.0, 1.0, 1.0), "horizontal": (1.0, 0.0, 1.0)}
+        if axes not in table:
+            raise ValueError(f"axes must be '3d', 'horizontal' or 3 weights, got {axes!r}")
+        w = np.array(table[axes])
+    else:
+        w = _axes3(axes, "axes", 1.0)
+    names, factors, current, common = _core.error_allowance(trajectory, sensor, t_end, dt, mode, time, limit, w)
+    return Allowance(mode, time, limit, dict(zip(names, factors)), current, common)
+
+
+class MonteCarloResult(NamedTuple):
+    """Monte Carlo summary: sample ``mean`` and ``sigma`` (times x 9), each run's ``final_states`` (runs x 9)."""
+
+    times: np.ndarray
+    mean: np.ndarray
+    sigma: np.ndarray
+    final_states: np.ndarray
+
+
+def monte_carlo(trajectory, sensor, runs: int = 1000, times: Union[float, Sequence[float]] = (100.0, 600.0),
+                t_end: Optional[float] = None, dt: float = 0.01, seed: int = 0) -> MonteCarloResult:
+    """Monte Carlo with seeded Gaussian sensor noise (the statistical model of the covariance mode).
+
+    Parameters
+    ----------
+    runs : int
+        Number of runs (>= 2); parallel over runs when the module is built with OpenMP.
+    times : float or sequence
+        Output times, s (grid times).
+    t_end : float, optional
+        Duration (default: the last output time).
+    seed : int
+        Run r uses the seed sequence (seed, r): results do not depend on the thread count.
+    """
+    _check_trajectory(trajectory)
+    _check_sensor(sensor)
+    ts = _times_array(times)
+    if isinstance(runs, bool) or not isinstance(runs, numbers.Integral):
+        raise TypeError(f"runs must be an integer, got {type(runs).__name__}")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    t_end = float(ts.max()) if t_end is None else _check_real(t_end, "t_end", positive=True)
+    mean, sigma, final = _core.monte_carlo(trajectory, sensor, t_end, _check_real(dt, "dt", positive=True),
+                                           int(runs), int(seed), ts)
+    return MonteCarloResult(ts, np.asarray(mean), np.asarray(sigma), np.asarray(final))
+
+
+def propagate_increments(trajectory, dtheta_b, dv_b, dt: float = 0.01) -> Propagation:
+    """Response to given per-tick sensor error increments (the hook for synthesized noise).
+
+    Parameters
+    ----------
+    dtheta_b : array (n, 3)
+        Gyro angle-increment errors per tick, body axes, rad (e.g. synthesized rate noise x dt).
+    dv_b : array (n, 3)
+        Accelerometer velocity-increment errors per tick, body axes, m/s.
+    dt : float
+        Tick, s; the run lasts n dt.
+
+    Returns
+    -------
+    Propagation
+        mode ``"increments"`` (no budget).
+    """
+    _check_trajectory(trajectory)
+    dt = _check_real(dt, "dt", positive=True)
+    a = np.ascontiguousarray(dtheta_b, dtype=float)
+    b = np.ascontiguousarray(dv_b, dtype=float)
+    if a.ndim != 2 or a.shape[1] != 3 or b.shape != a.shape:
+        raise ValueError(f"dtheta_b and dv_b must both be n x 3, got {a.shape} and {b.shape}")
+    n = a.shape[0]
+    x = _core.propagate_increments(trajectory, n * dt, dt, a, b)
+    t = np.arange(n + 1) * dt
+    return Propagation(trajectory, None, n * dt, dt, "increments", t, x, np.zeros((9, 9)))
