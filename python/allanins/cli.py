@@ -777,7 +777,7 @@ def _propagate(args: argparse.Namespace) -> int:
     if args.sensor == "paper":
         fields, sensor_desc = paper_sensor_si(), "the article's Table 2 sensor"
     else:
-        fields, sensor_desc = read_sensor_file(args.sensor), args.sensor
+        fields, sensor_desc = read_sensor_file(args.sensor, unresolved=args.unresolved), args.sensor
     if args.scale_factor_input:
         fields["accel_scale_factor_input"] = args.scale_factor_input
     traj, traj_desc = _read_trajectory(args.trajectory)
@@ -859,7 +859,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--seed", type=int, default=2018, help="random seed of the synthesized record (default 2018)")
     d.add_argument("--hours", type=float, default=4.0, help="length of the record, h (default 4, as the article)")
     d.add_argument("--rate", type=float, default=100.0, help="sample rate, Hz (default 100, as the article)")
-    d.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    d.add_argument("--no-plots", "--no-plot", dest="no_plots", action="store_true", help="skip the PNG plots")
     d.add_argument("--quiet", action="store_true", help="no progress on stderr")
     d.set_defaults(func=_demo)
 
@@ -900,7 +900,7 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--rostopic", help="rostopic written into imu.yaml (default: the bag's topic, or /imu0)")
     a.add_argument("--out", default="allanins-analysis", metavar="DIR",
                    help="output directory (default ./allanins-analysis)")
-    a.add_argument("--no-plot", action="store_true", help="skip allan.png")
+    a.add_argument("--no-plot", "--no-plots", dest="no_plot", action="store_true", help="skip allan.png")
     a.add_argument("--quiet", action="store_true", help="no progress on stderr")
     a.set_defaults(func=_analyze)
 
@@ -926,12 +926,15 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--mode", choices=("envelope", "covariance", "both"), default="both",
                    help="envelope: the article's deterministic model; covariance: the 1-sigma; both (default)")
     q.add_argument("--times", metavar="T1,T2,..", help="times of the table, s (default: every t_end/6 .. t_end)")
+    q.add_argument("--unresolved", choices=("bound", "zero"), default="bound",
+                   help="terms the analysis did not resolve (analysis.json): at their upper bound (default, "
+                        "conservative) or zero")
     q.add_argument("--scale-factor-input", choices=("specific_force", "kinematic_acceleration"),
                    help="what the accelerometer scale-factor errors multiply (default: the sensor file's, or "
                         "specific_force)")
     q.add_argument("--out", default="allanins-propagation", metavar="DIR",
                    help="output directory (default ./allanins-propagation)")
-    q.add_argument("--no-plot", action="store_true", help="skip errors.png")
+    q.add_argument("--no-plot", "--no-plots", dest="no_plot", action="store_true", help="skip errors.png")
     q.add_argument("--quiet", action="store_true", help="no progress on stderr")
     q.set_defaults(func=_propagate)
     return p

@@ -17,7 +17,10 @@ _TERM_NAME = {"Q": "quantization", "N": "white (ARW/VRW)", "B": "bias instabilit
 
 
 def _pyplot():
-    import matplotlib
+    try:
+        import matplotlib
+    except ImportError:
+        raise ValueError("plots need matplotlib: pip install 'allanins[plot]' (or skip them with --no-plot)") from None
 
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt

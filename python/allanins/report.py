@@ -180,8 +180,14 @@ def _to_field(arr: np.ndarray, term: str, where: str) -> np.ndarray:
     raise ValueError(f"{where}: expected a number or 3 values (x, y, z), got shape {arr.shape}")
 
 
-def sensor_errors_from_mapping(doc: dict, where: str = "sensor") -> Dict[str, Any]:
-    """SI sensor errors (SensorErrors field names -> arrays) from a parsed sensor document."""
+def sensor_errors_from_mapping(doc: dict, where: str = "sensor", unresolved: str = "bound") -> Dict[str, Any]:
+    """SI sensor errors (SensorErrors field names -> arrays) from a parsed sensor document.
+
+    A value with a ``resolved`` list (the analyze JSON) keeps its unresolved axes at their upper
+    bound (``unresolved="bound"``) or sets them to zero (``"zero"``).
+    """
+    if unresolved not in ("bound", "zero"):
+        raise ValueError(f"unresolved must be 'bound' or 'zero', got {unresolved!r}")
     if not isinstance(doc, dict):
         raise ValueError(f"{where}: expected a mapping with 'gyro' and/or 'accel'")
     if "sensor" in doc and isinstance(doc["sensor"], dict):  # the JSON of `allanins analyze`
@@ -213,7 +219,12 @@ def sensor_errors_from_mapping(doc: dict, where: str = "sensor") -> Dict[str, An
             f, d = parse_unit(unit)
             if any(abs(a - b) > 1e-12 for a, b in zip(d, dims)) and not (term == "misalignment" and d == (0.0, 0.0, 0.0)):
                 raise ValueError(f"{w}: unit {unit!r} is not a unit of {sensor} {term}")
-            out[fieldname] = _to_field(arr * f, term, w)
+            value = _to_field(arr * f, term, w)
+            if unresolved == "zero" and isinstance(v, dict) and "resolved" in v and value.ndim == 1:
+                res = np.asarray(v["resolved"], dtype=bool).ravel()
+                if res.size == 3:
+                    value = np.where(res, value, 0.0)
+            out[fieldname] = value
     if not known:
         raise ValueError(f"{where}: no 'gyro' or 'accel' section (nor Kalibr keys)")
     sfi = doc.get("scale_factor_input")
@@ -224,8 +235,9 @@ def sensor_errors_from_mapping(doc: dict, where: str = "sensor") -> Dict[str, An
     return out
 
 
-def read_sensor_file(path: str) -> Dict[str, Any]:
-    """Sensor errors in SI from a JSON or YAML file (see the module docstring)."""
+def read_sensor_file(path: str, unresolved: str = "bound") -> Dict[str, Any]:
+    """Sensor errors in SI from a JSON or YAML file (see the module docstring); ``unresolved`` as
+    :func:`sensor_errors_from_mapping`."""
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
     with open(path, "r", encoding="utf-8") as fh:
@@ -248,7 +260,7 @@ def read_sensor_file(path: str) -> Dict[str, Any]:
                 doc = yaml.safe_load(text)
             except yaml.YAMLError as e:
                 raise ValueError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
-    return sensor_errors_from_mapping(doc, where=path)
+    return sensor_errors_from_mapping(doc, where=path, unresolved=unresolved)
 
 
 def _mini_yaml(text: str, path: str) -> dict:
@@ -278,13 +290,14 @@ def sensor_section(noise, sensors: Sequence[str], use_bounds: bool = True) -> di
     from .units import engineering_unit
 
     out: Dict[str, Any] = {"format": "allanins-sensor/1",
-                           "note": "unresolved terms are upper bounds" if use_bounds else "unresolved terms set to 0"}
+                           "note": ("unresolved terms are upper bounds" if use_bounds else "unresolved terms set to 0")
+                           + "; the rate ramp R is left out (the Allan deviation does not give its sign)"}
     for sensor in ("gyro", "accel"):
         idx = [i for i, s in enumerate(sensors) if s == sensor]
         if not idx:
             continue
         block = {}
-        for term in ("N", "B", "K", "Q", "R"):
+        for term in ("N", "B", "K", "Q"):  # R: an Allan deviation gives a ramp's size, not its sign
             name, _si, f = engineering_unit(sensor, term)
             vals = np.asarray(noise[term], dtype=float)[idx] / f
             res = np.asarray(noise.resolved[term], dtype=bool)[idx]

@@ -248,6 +248,18 @@ def test_analyze_output_is_propagate_input(csv_record, tmp_path):
     assert np.all(np.isfinite(dS)) and np.all(dS[-1] > 0)
     # The vertical channel (y) feels the accel y VRW: at least V t^1.5/sqrt(3) from it alone
     assert dS[-1, 1] >= 0.9 * NA * 60 ** 1.5 / math.sqrt(3.0)
+    # Unresolved terms (everything but N here) set to zero: only the white noises remain. The vertical
+    # 1-sigma: accel y VRW, V t^1.5 / sqrt(3), and the gyro z ARW through dV_y' = -dalpha_z f_x with
+    # f_x = -0.5 m/s^2: 0.5 N t^2.5 / sqrt(20) (MODEL.md section 5 closed forms), root-sum-square
+    out0 = tmp_path / "p0"
+    run("propagate", "--sensor", a / "analysis.json", "--t-end", 60, "--mode", "covariance", "--no-plot",
+        "--unresolved", "zero", "--out", out0, "--quiet")
+    dS0 = np.array(json.loads((out0 / "propagation.json").read_text())["propagation"]["covariance"]["dS_m"])
+    assert np.all(dS0[-1] <= dS[-1])
+    fit = {c["channel"]: c["terms"] for c in json.loads((a / "analysis.json").read_text())["fit"]}
+    vy, nz = fit["ay"]["N"]["value_si"], fit["gz"]["N"]["value_si"]
+    want = math.hypot(vy * 60 ** 1.5 / math.sqrt(3.0), 0.5 * nz * 60 ** 2.5 / math.sqrt(20.0))
+    assert dS0[-1, 1] == pytest.approx(want, rel=1e-3)
 
 
 @needs_ins
