@@ -16,9 +16,11 @@
 ///     w0 + K sqrt(tau0) (a/2 + b/sqrt(12)) when the end value is w0 + K sqrt(tau0) a). Exact at
 ///     every tau = m tau0; a point-sampled random walk would add a white term K^2 tau0^2 / (6 tau).
 ///   - B (flicker, bias instability): the discrete 1/f process of Kasdin and Walter (1992) and
-///     Kasdin (1995, eq. 115-116): white noise of variance B^2 through the fractional filter
+///     Kasdin (1995, "Discrete simulation of colored noise..."): white noise of variance B^2 through
+///     the fractional-difference filter (1 - z^-1)^(-1/2),
 ///     h_0 = 1, h_k = h_{k-1} (k - 1/2) / k, applied as a linear (zero-padded, non-periodic) FFT
-///     convolution, so the process has 1/f content down to the record's lowest frequency. Its
+///     convolution, so the process has 1/f content down to the record's lowest frequency (the
+///     filter's spectrum for the last three record lengths is kept between calls). Its
 ///     two-sided PSD is B^2 tau0 / (2 sin(pi f tau0)) ~ B^2 / (2 pi f), independent of the rate.
 ///     The Allan floor B sqrt(2 ln 2 / pi) = 0.6643 B holds from about m = 10 samples up to the
 ///     record length (the discrete process sits 20 % above it at m = 1, 2.5 % at m = 4, 0.5 % at
