@@ -22,6 +22,11 @@ if hasattr(_core_module, "synthesize"):  # built with FFTW: the compiled spectra
         "psd_level_quantization", "N_from_psd", "B_from_psd", "K_from_psd",
     ]
 
+from . import units
+from .noise import NoiseCoefficients, fit_noise, read_slopes
+
+__all__ += ["units", "NoiseCoefficients", "fit_noise", "read_slopes"]
+
 from .ins import (CoordinatedTurnTrajectory, ErrorBudget, LevelFlightTrajectory, PaperTrajectory, Propagation,
                   SampledTrajectory, ScaleFactorInput, SensorErrors, Trajectory, allowance, monte_carlo,
                   paper_scenario, propagate, propagate_increments)

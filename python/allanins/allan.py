@@ -119,8 +119,11 @@ def _grid_args(taus) -> tuple[str, int, list]:
 
 
 def deviation(statistic: str, data, rate: float = 1.0, data_type: str = "rate",
-              taus: Union[str, int, np.ndarray] = "octave") -> AllanResult:
+              taus: Union[str, int, np.ndarray] = "octave", confidence: Optional[float] = 0.683) -> AllanResult:
     """Evaluate one statistic; see :func:`oadev` for the parameters."""
+    if confidence is not None and (not isinstance(confidence, Real) or isinstance(confidence, bool)
+                                   or not 0.0 < confidence < 1.0):
+        raise ValueError(f"confidence must be a level in (0, 1) or None, got {confidence!r}")
     if not isinstance(rate, Real) or isinstance(rate, bool):
         raise TypeError(f"rate must be a number (Hz), got {type(rate).__name__}")
     if data_type not in _DATA_TYPES:
@@ -130,10 +133,17 @@ def deviation(statistic: str, data, rate: float = 1.0, data_type: str = "rate",
     t, m, dev, n, _tau0, n_phase = _core.deviation(statistic, arr, float(rate), _DATA_TYPES[data_type], grid,
                                                    points, tau_list)
     m = np.asarray(m, dtype=np.int64)
+    ci = {}
+    if confidence is not None:
+        edf, lo, hi, alpha = _core.confidence(statistic, arr, float(rate), _DATA_TYPES[data_type], m.tolist(), dev,
+                                              float(confidence))
+        ci = dict(edf=edf, dev_lo=lo, dev_hi=hi, alpha=alpha, confidence=float(confidence))
+        if one_d:
+            ci.update(edf=edf[:, 0], dev_lo=lo[:, 0], dev_hi=hi[:, 0], alpha=alpha[:, 0])
     if one_d:
         dev, n = dev[:, 0], n[:, 0]
     return AllanResult(statistic=statistic, taus=t, dev=dev, n=n, m=m, rate=float(rate),
-                       data_type=_DATA_TYPES[data_type], n_phase=int(n_phase))
+                       data_type=_DATA_TYPES[data_type], n_phase=int(n_phase), **ci)
 
 
 _PARAMS = """
@@ -150,11 +160,16 @@ _PARAMS = """
         Tau grid: octave m = 1, 2, 4, ... (default); decade m = 1, 2, 4, 10, 20, 40, ...; all m; an int P
         for P log-spaced points per decade; or an array of tau in seconds, each rounded to the nearest
         whole m = tau * rate (duplicates removed; a tau outside the record's range is an error).
+    confidence : float or None
+        Two-sided confidence level of ``dev_lo`` / ``dev_hi`` (default 0.683, 1-sigma, as Stable32). The
+        noise type ``alpha`` is identified at each tau (lag-1 autocorrelation, B1 ratio for short data),
+        ``edf`` is Greenhall and Riley's, the bounds are chi-squared. None skips them (fields stay None).
 
     Returns
     -------
     AllanResult
-        ``.taus`` (s), ``.dev`` (units of the rate input{unit_note}), ``.n`` (terms per point).
+        ``.taus`` (s), ``.dev`` (units of the rate input{unit_note}), ``.n`` (terms per point),
+        ``.edf``, ``.dev_lo``, ``.dev_hi``, ``.alpha`` (unless confidence is None).
 
     Raises
     ------
@@ -167,8 +182,9 @@ _PARAMS = """
 
 
 def _make(stat: str, title: str, ref: str, unit_note: str = ""):
-    def f(data, rate: float = 1.0, data_type: str = "rate", taus="octave") -> AllanResult:
-        return deviation(stat, data, rate=rate, data_type=data_type, taus=taus)
+    def f(data, rate: float = 1.0, data_type: str = "rate", taus="octave",
+          confidence: Optional[float] = 0.683) -> AllanResult:
+        return deviation(stat, data, rate=rate, data_type=data_type, taus=taus, confidence=confidence)
 
     f.__name__ = f.__qualname__ = stat
     f.__doc__ = f"{title} ({ref}).\n" + _PARAMS.replace("{unit_note}", unit_note)

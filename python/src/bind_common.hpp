@@ -11,6 +11,7 @@ template <typename Scalar>
 using RowMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 void bind_allan(pybind11::module_& m);
+void bind_noise(pybind11::module_& m);
 void bind_error_model(pybind11::module_& m);
 #ifdef ALLANINS_HAVE_SPECTRAL
 void bind_spectral(pybind11::module_& m);

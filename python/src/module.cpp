@@ -12,6 +12,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("__version__") = ALLANINS_VERSION_STRING;
     py::register_exception<allanins::invalid_argument>(m, "InvalidArgument", PyExc_ValueError);
     allanins::python::bind_allan(m);
+    allanins::python::bind_noise(m);
     allanins::python::bind_error_model(m);
 #ifdef ALLANINS_HAVE_SPECTRAL
     allanins::python::bind_spectral(m);

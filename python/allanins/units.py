@@ -1,0 +1,85 @@
+"""Unit conversions of the noise coefficients (the Python face of ``include/allanins/units.hpp``).
+
+Every engineering unit is defined once, in C++; this module reads the table from the compiled core::
+
+    >>> from allanins import units
+    >>> units.engineering_unit("gyro", "N")
+    ('deg/sqrt(h)', 'rad/sqrt(s)', 0.0002908882086657216)
+    >>> units.to_engineering(1e-4, "gyro", "N")       # rad/sqrt(s) -> deg/sqrt(h)
+
+| term | gyro          | accelerometer  |
+|------|---------------|----------------|
+| Q    | arcsec        | m/s            |
+| N    | deg/sqrt(h)   | m/s/sqrt(h)    |
+| B    | deg/h         | m/s^2          |
+| K    | deg/h/sqrt(h) | m/s^2/sqrt(h)  |
+| R    | deg/h^2       | m/s^2/h        |
+
+``DATA_UNITS`` maps the unit of a recording (of its rate, or of its increments per tick) to the sensor
+kind and the SI value of one unit, so that coefficients fitted to data in deg/s come out in rad/...
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["TERMS", "SENSORS", "DATA_UNITS", "engineering_unit", "to_engineering", "from_engineering",
+           "data_unit"]
+
+TERMS = ("Q", "N", "B", "K", "R")
+SENSORS = ("gyro", "accel")
+
+_DEG = math.pi / 180.0
+_G0 = 9.80665
+#: unit of the data -> (sensor, SI value of one unit). Rates, and increments per tick (whose Allan
+#: deviation is a rate: increment unit per second).
+DATA_UNITS = {
+    "rad/s": ("gyro", 1.0), "deg/s": ("gyro", _DEG), "deg/h": ("gyro", _DEG / 3600.0),
+    "rad": ("gyro", 1.0), "deg": ("gyro", _DEG),
+    "m/s^2": ("accel", 1.0), "g": ("accel", _G0), "mg": ("accel", 1e-3 * _G0), "ug": ("accel", 1e-6 * _G0),
+    "m/s": ("accel", 1.0),
+}
+
+
+def _term_index(term) -> int:
+    if isinstance(term, str):
+        if term not in TERMS:
+            raise ValueError(f"term must be one of {TERMS}, got {term!r}")
+        return TERMS.index(term)
+    raise TypeError(f"term must be one of {TERMS}, got {term!r}")
+
+
+def engineering_unit(sensor: str, term: str) -> tuple[str, str, float]:
+    """(engineering unit, SI unit, SI value of one engineering unit) of a coefficient.
+
+    Parameters
+    ----------
+    sensor : {"gyro", "accel"}
+    term : {"Q", "N", "B", "K", "R"}
+    """
+    if sensor not in SENSORS:
+        raise ValueError(f"sensor must be 'gyro' or 'accel', got {sensor!r}")
+    name, si, factor = _core.engineering_unit(sensor, _term_index(term))
+    return name, si, float(factor)
+
+
+def to_engineering(value, sensor: str, term: str):
+    """SI value(s) -> engineering unit of (sensor, term). Arrays are converted element-wise."""
+    return np.asarray(value, dtype=float) / engineering_unit(sensor, term)[2] if np.ndim(value) else \
+        float(value) / engineering_unit(sensor, term)[2]
+
+
+def from_engineering(value, sensor: str, term: str):
+    """Engineering unit of (sensor, term) -> SI value(s)."""
+    return np.asarray(value, dtype=float) * engineering_unit(sensor, term)[2] if np.ndim(value) else \
+        float(value) * engineering_unit(sensor, term)[2]
+
+
+def data_unit(unit: str) -> tuple[str, float]:
+    """(sensor, SI value of one unit) of a data unit from ``DATA_UNITS``."""
+    if unit not in DATA_UNITS:
+        raise ValueError(f"unknown data unit {unit!r}; known: {', '.join(DATA_UNITS)}")
+    return DATA_UNITS[unit]

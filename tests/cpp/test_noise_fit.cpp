@@ -1,0 +1,164 @@
+// Noise-coefficient fit and slope reading: exact model curves (closed forms), synthetic white noise
+// and random walks generated here, resolution flags and bounds, input checks and speed.
+#include <gtest/gtest.h>
+
+#include <allanins/noise_fit.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace {
+
+using allanins::DataType;
+using allanins::Statistic;
+using Coef = Eigen::Matrix<double, 5, 1>;
+
+// An oadev result whose curve is exactly the model with coefficients q, on an octave grid at 100 Hz
+// over n_phase points, with the EDF of white FM.
+std::pair<allanins::AllanResult, allanins::ConfidenceResult> model_curve(const std::vector<Coef>& q, std::int64_t n_phase,
+                                                                         double edf_scale = 1.0) {
+    allanins::AllanResult r;
+    r.statistic = Statistic::oadev;
+    r.tau0 = 0.01;
+    r.n_phase = n_phase;
+    for (std::int64_t m = 1; m <= (n_phase - 1) / 2; m *= 2) r.m.push_back(m);
+    const auto M = static_cast<Eigen::Index>(r.m.size()), C = static_cast<Eigen::Index>(q.size());
+    r.taus.resize(M);
+    r.dev.resize(M, C);
+    r.n.resize(M, C);
+    allanins::ConfidenceResult ci;
+    ci.edf.resize(M, C);
+    for (Eigen::Index k = 0; k < M; ++k) {
+        r.taus[k] = static_cast<double>(r.m[static_cast<std::size_t>(k)]) * r.tau0;
+        for (Eigen::Index c = 0; c < C; ++c) {
+            r.dev(k, c) = allanins::noise_model_dev(q[static_cast<std::size_t>(c)], r.taus[k]);
+            ci.edf(k, c) = edf_scale * allanins::edf(Statistic::oadev, 0, r.m[static_cast<std::size_t>(k)], n_phase);
+        }
+    }
+    return {r, ci};
+}
+
+TEST(NoiseFit, RecoversEveryTermOfAnExactCurve) {
+    Coef q;
+    q << 1e-3, 2e-3, 5e-4, 3e-5, 1e-6;  // every term dominates somewhere on 0.01 s .. 1.5 h
+    auto [r, ci] = model_curve({q}, 1440001, 100.0);
+    const auto f = allanins::fit_noise(r, ci);
+    for (int j = 0; j < 5; ++j) {
+        EXPECT_TRUE(f.resolved(0, j)) << "term " << j;
+        EXPECT_NEAR(f.value(0, j), q[j], 1e-6 * q[j]) << "term " << j;
+        EXPECT_GT(f.sigma(0, j), 0.0);
+        EXPECT_LT(f.sigma(0, j), 0.2 * q[j]) << "term " << j;
+    }
+}
+
+TEST(NoiseFit, AbsentTermsAreBoundsNeverNaN) {
+    Coef q;
+    q << 0.0, 2e-3, 0.0, 0.0, 0.0;  // white rate noise only
+    auto [r, ci] = model_curve({q, 2.0 * q}, 1440001);
+    const auto f = allanins::fit_noise(r, ci);
+    for (int c = 0; c < 2; ++c) {
+        EXPECT_TRUE(f.resolved(c, 1));
+        EXPECT_NEAR(f.value(c, 1), (c + 1) * 2e-3, 1e-9);
+        for (int j : {0, 2, 3, 4}) {
+            EXPECT_FALSE(f.resolved(c, j)) << "term " << j;
+            EXPECT_TRUE(std::isfinite(f.value(c, j)) && f.value(c, j) > 0.0) << "term " << j;
+            EXPECT_TRUE(std::isfinite(f.sigma(c, j))) << "term " << j;
+        }
+    }
+    // the bound on B is of the size that the last points allow: below N / sqrt(tau_max) / 0.6643 x a few
+    const double tau_max = r.taus[r.taus.size() - 1];
+    EXPECT_LT(f.value(0, 2), 3.0 * 2e-3 / std::sqrt(tau_max) / 0.6643);
+}
+
+TEST(NoiseFit, RejectsOtherStatisticsAndShapes) {
+    Coef q;
+    q << 0.0, 1e-3, 0.0, 0.0, 0.0;
+    auto [r, ci] = model_curve({q}, 100001);
+    allanins::AllanResult rm = r;
+    rm.statistic = Statistic::mdev;
+    EXPECT_THROW(allanins::fit_noise(rm, ci), allanins::invalid_argument);
+    EXPECT_THROW(allanins::read_slopes(rm, ci), allanins::invalid_argument);
+    allanins::ConfidenceResult bad = ci;
+    bad.edf.resize(2, 1);
+    EXPECT_THROW(allanins::fit_noise(r, bad), allanins::invalid_argument);
+    allanins::NoiseFitOptions opt;
+    opt.tau_min = 1e6;
+    EXPECT_THROW(allanins::fit_noise(r, ci, opt), allanins::invalid_argument);
+}
+
+template <typename Scalar>
+class NoiseFitTyped : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(NoiseFitTyped, Scalars);
+
+// White rate noise N plus a rate random walk K, generated here at 100 Hz: the fit must find N within
+// its uncertainty and account for the long-tau rise, and the reading of slopes N within a few percent.
+TYPED_TEST(NoiseFitTyped, WhiteNoiseAndRandomWalk) {
+    const double rate = 100.0, N = 2e-3, K = 2e-5;
+    const Eigen::Index n = 1 << 20;
+    std::mt19937_64 gen(42);
+    std::normal_distribution<double> g(0.0, 1.0);
+    Eigen::Matrix<TypeParam, Eigen::Dynamic, 1> y(n);
+    double w = 0.0;
+    const double tau0 = 1.0 / rate;
+    for (Eigen::Index i = 0; i < n; ++i) {
+        // tick average of a Wiener rate of intensity K^2 (end value and average drawn jointly)
+        const double a = g(gen), b = g(gen);
+        const double avg = w + K * std::sqrt(tau0) * (0.5 * a + b / std::sqrt(12.0));
+        w += K * std::sqrt(tau0) * a;
+        y[i] = static_cast<TypeParam>(N / std::sqrt(tau0) * g(gen) + avg);
+    }
+    const auto r = allanins::oadev(y, rate);
+    const auto ci = allanins::confidence(r, y, DataType::rate);
+    const auto f = allanins::fit_noise(r, ci);
+    ASSERT_TRUE(f.resolved(0, 1));
+    EXPECT_NEAR(f.value(0, 1), N, 4.0 * f.sigma(0, 1) + 1e-3 * N);
+    // the long-tau rise: over a few independent long-tau points one random walk of the rate can look
+    // like a ramp, so the fit may give it to R; then K must be an upper bound that holds the truth
+    if (f.resolved(0, 3)) {
+        EXPECT_NEAR(f.value(0, 3), K, 3.0 * f.sigma(0, 3));
+    } else {
+        EXPECT_TRUE(f.resolved(0, 4));
+        EXPECT_GE(f.value(0, 3), K);
+    }
+    EXPECT_FALSE(f.resolved(0, 2));
+    const auto s = allanins::read_slopes(r, ci);
+    EXPECT_TRUE(s.resolved(0, 1));
+    EXPECT_NEAR(s.value(0, 1), N, 0.02 * N);
+}
+
+TEST(ReadSlopes, ArticleRulesOnAnExactCurve) {
+    Coef q;
+    q << 0.0, 1e-3, 1e-4, 1e-6, 0.0;
+    auto [r, ci] = model_curve({q}, 1440001);
+    const auto s = allanins::read_slopes(r, ci);
+    // B = sigma_min / 0.6643 (above the true B: the other terms add at the minimum)
+    const double floor_factor = std::sqrt(2.0 * std::log(2.0) / 3.14159265358979323846);
+    EXPECT_NEAR(s.value(0, 2), r.dev.col(0).minCoeff() / floor_factor, 1e-12);
+    EXPECT_GT(s.value(0, 2), q[2]);
+    EXPECT_TRUE(s.resolved(0, 2));
+    // N on the -1/2 line at 1 s; K on the +1/2 line at 3 s
+    EXPECT_TRUE(s.resolved(0, 1));
+    EXPECT_NEAR(s.value(0, 1), q[1], 0.03 * q[1]);
+    // Q never has its slope: an upper bound from the first point
+    EXPECT_FALSE(s.resolved(0, 0));
+    EXPECT_NEAR(s.value(0, 0), r.dev(0, 0) * r.taus[0] / std::sqrt(3.0), 1e-12);
+}
+
+TEST(NoiseFit, SpeedSixChannels) {
+    Coef q;
+    q << 1e-4, 2e-3, 5e-4, 3e-6, 0.0;
+    auto [r, ci] = model_curve(std::vector<Coef>(6, q), 1440001);
+    allanins::fit_noise(r, ci);  // warm up
+    const auto t0 = std::chrono::steady_clock::now();
+    const int reps = 20;
+    for (int i = 0; i < reps; ++i) allanins::fit_noise(r, ci);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / reps;
+    RecordProperty("fit_ms_six_channels", std::to_string(ms));
+    EXPECT_LT(ms, 10.0) << ms << " ms per six-channel fit";
+}
+
+}  // namespace
