@@ -401,6 +401,26 @@ def _comparison_with_table3(env_states: np.ndarray, times: Sequence[float]) -> t
 # demo
 
 
+def _allan_table(r, names: Sequence[str], sensors: Sequence[str], targets=(0.01, 0.1, 1.0, 10.0, 100.0, 1000.0)) -> str:
+    """Allan deviation with its interval at about one tau per decade (gyros deg/h, accelerometers m/s^2)."""
+    from .report import text_table
+
+    taus = np.asarray(r.taus)
+    dev = np.asarray(r.dev).reshape(len(taus), -1)
+    lo = np.asarray(r.dev_lo).reshape(len(taus), -1)
+    hi = np.asarray(r.dev_hi).reshape(len(taus), -1)
+    rows = sorted({int(np.argmin(abs(np.log(taus / t)))) for t in targets} | {len(taus) - 1})
+    out = []
+    for k in rows:
+        row = [f"{taus[k]:.4g}"]
+        for c, s in enumerate(sensors):
+            f = _DEG / 3600.0 if s == "gyro" else 1.0
+            row.append(f"{dev[k, c] / f:.4g} [{lo[k, c] / f:.3g}, {hi[k, c] / f:.3g}]")
+        out.append(row)
+    header = ["tau, s"] + [f"{n}, {'deg/h' if s == 'gyro' else 'm/s^2'}" for n, s in zip(names, sensors)]
+    return text_table(header, out)
+
+
 def _table2(fit, slopes, truth_eng: Dict[str, Sequence[float]]) -> str:
     """The article's Table 2 layout: rows = parameters, columns = acc x..z, gyro x..z."""
     from .report import text_table
@@ -463,6 +483,10 @@ def _demo(args: argparse.Namespace) -> int:
         print(f"record: {args.hours:g} h static at {rate:g} Hz ({n} samples per channel), angle and velocity "
               f"increments per tick, white noise (ARW/VRW) + flicker (bias instability) at the article's Table 2 "
               f"values, seed {args.seed}")
+        print()
+        print(f"overlapping Allan deviation and its {100 * r.confidence:.0f} % interval [lower, upper] "
+              f"(octave grid, {len(r.taus)} points, every point in demo.json and allan.png):")
+        print(_allan_table(r, list(_CHANNELS), list(_SENSORS)))
         print()
         print("Table 2 layout: noise coefficients, true (synthesized) / read by the article's rule "
               "(B = sigma_min / 0.6643, N on the -1/2 line at 1 s) / weighted fit of the five-term model.")
@@ -946,6 +970,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
+    except BrokenPipeError:  # `allanins demo | head`: the reader went away; not an error of ours
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            pass
+        return 0
     except UserError as e:
         msg = str(e)
     except (ValueError, TypeError, OSError, KeyError, IndexError) as e:

@@ -716,7 +716,7 @@ class Timing:
         if self.measured_rate is None:
             return f"{self.n} samples at {self.rate:g} Hz (no timestamps: assumed uniform)"
         s = (f"{self.n} samples over {self.duration:.6g} s, nominal {self.rate:.6g} Hz (measured {self.measured_rate:.6g} Hz),"
-             f" jitter {100 * self.jitter_rms:.3g} % rms / {100 * self.jitter_max:.3g} % max of the period, ")
+             f" jitter {100 * self.jitter_rms:.2g} % rms / {100 * self.jitter_max:.2g} % max of the period, ")
         if self.gaps:
             i, t, st, m = self.gaps[0]
             s += (f"{len(self.gaps)} gap(s) with {self.dropped} dropped sample(s), the first before row {i} "
