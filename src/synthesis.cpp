@@ -104,7 +104,7 @@ double Rng::normal() {
     }
 }
 
-enum class Term : std::uint64_t { Q = 1, N = 2, B = 3, K = 4 };
+enum class Term : std::uint64_t { Q = 1, N = 2, B = 3, K = 4, power_law = 5 };
 
 // The seed of one term's stream of one channel: a hash of (seed, channel, term).
 std::uint64_t stream_seed(std::uint64_t seed, Eigen::Index channel, Term term) {
@@ -131,13 +131,14 @@ void check_spec(const NoiseSpec& s, std::size_t c) {
 // zero-padded to the FFT size m >= 2n - 1 so that the product of spectra is a linear convolution.
 class FlickerFilter {
 public:
-    FlickerFilter(Eigen::Index n, int m)
+    FlickerFilter(Eigen::Index n, int m, double alpha = 1.0)
         : n_(n), m_(m), fwd_(detail::fftw::plan(detail::fftw::Kind::r2c, m)),
           inv_(detail::fftw::plan(detail::fftw::Kind::c2r, m)),
           spectrum_(static_cast<std::size_t>(m) / 2 + 1) {
         detail::fftw::Buffer<double> h(static_cast<std::size_t>(m));
         h[0] = 1.0;
-        for (Eigen::Index k = 1; k < n; ++k) h[k] = h[k - 1] * (static_cast<double>(k) - 0.5) / static_cast<double>(k);
+        for (Eigen::Index k = 1; k < n; ++k)
+            h[k] = h[k - 1] * (static_cast<double>(k) - 1.0 + 0.5 * alpha) / static_cast<double>(k);
         std::fill(h.data() + n, h.data() + m, 0.0);
         fwd_->execute_r2c(h.data(), spectrum_.data());
         const double inv_m = 1.0 / static_cast<double>(m);  // c2r is unnormalised
@@ -176,26 +177,27 @@ private:
 
 // The filter's spectrum costs one FFT of the padded size: the last few are kept, since Monte Carlo
 // runs ask for the same length over and over.
-std::shared_ptr<const FlickerFilter> flicker_filter(Eigen::Index n, int m) {
+std::shared_ptr<const FlickerFilter> flicker_filter(Eigen::Index n, int m, double alpha = 1.0) {
     // Never destroyed: no FFTW plan is released during static destruction.
     static auto* mutex_p = new std::mutex;
-    static auto* recent_p = new std::vector<std::pair<Eigen::Index, std::shared_ptr<const FlickerFilter>>>;
+    using Key = std::pair<Eigen::Index, double>;
+    static auto* recent_p = new std::vector<std::pair<Key, std::shared_ptr<const FlickerFilter>>>;
     std::mutex& mutex = *mutex_p;
     auto& recent = *recent_p;  // newest last
     constexpr std::size_t kKeep = 3;
     {
         std::lock_guard<std::mutex> lock(mutex);
         for (std::size_t i = 0; i < recent.size(); ++i)
-            if (recent[i].first == n) {
+            if (recent[i].first == Key(n, alpha)) {
                 auto hit = recent[i];
                 recent.erase(recent.begin() + static_cast<std::ptrdiff_t>(i));
                 recent.push_back(hit);
                 return hit.second;
             }
     }
-    auto made = std::make_shared<const FlickerFilter>(n, m);
+    auto made = std::make_shared<const FlickerFilter>(n, m, alpha);
     std::lock_guard<std::mutex> lock(mutex);
-    recent.emplace_back(n, made);
+    recent.emplace_back(Key(n, alpha), made);
     if (recent.size() > kKeep) recent.erase(recent.begin());
     return made;
 }
@@ -330,6 +332,25 @@ void synthesize_view(const StridedView& out, double rate_hz, const std::vector<N
     ALLANINS_CHECK(out.cols == static_cast<Eigen::Index>(channels.size()), "output has ", out.cols,
                    " columns for ", channels.size(), " channels");
     synthesize_strided(out.data, out.row_stride, out.col_stride, out.rows, rate_hz, channels, seed, output);
+}
+
+void power_law_view(const StridedView& out, double alpha, std::uint64_t seed) {
+    ALLANINS_CHECK(out.rows >= 2, "power_law_noise needs n >= 2 samples, got ", out.rows);
+    ALLANINS_CHECK(out.cols >= 1, "power_law_noise needs at least one channel, got ", out.cols);
+    ALLANINS_CHECK(std::isfinite(alpha) && alpha >= -4.0 && alpha <= 4.0, "alpha must be in [-4, 4], got ", alpha);
+    const long long m = detail::fftw::good_size(2LL * static_cast<long long>(out.rows) - 1);
+    ALLANINS_CHECK(m <= INT_MAX, "power-law synthesis of n = ", out.rows,
+                   " samples needs an FFT beyond FFTW's int sizes (n <= about 1e9)");
+    const auto filter = flicker_filter(out.rows, static_cast<int>(m), alpha);
+    auto work = filter->make_work();
+    std::vector<double> y(static_cast<std::size_t>(out.rows));
+    for (Eigen::Index c = 0; c < out.cols; ++c) {
+        std::fill(y.begin(), y.end(), 0.0);
+        Rng rng(stream_seed(seed, c, Term::power_law));
+        filter->add(1.0, rng, work, y.data());
+        double* col = out.data + c * out.col_stride;
+        for (Eigen::Index k = 0; k < out.rows; ++k) col[k * out.row_stride] = y[static_cast<std::size_t>(k)];
+    }
 }
 
 }  // namespace detail

@@ -119,6 +119,8 @@ void check_synthesis(Eigen::Index n, double rate_hz, const std::vector<NoiseSpec
 /// Fills out (out.cols == channels.size(), validated) with the record.
 void synthesize_view(const StridedView& out, double rate_hz, const std::vector<NoiseSpec>& channels,
                      std::uint64_t seed, SynthesisOutput output);
+/// Fills out with unit power-law noise of exponent alpha (validated).
+void power_law_view(const StridedView& out, double alpha, std::uint64_t seed);
 /// The segmentation welch_psd() uses for n samples; validates rate, n, C and the options.
 struct WelchLayout {
     Eigen::Index segment_length, step, segments, bins;
@@ -168,6 +170,26 @@ inline void synthesize_into(Eigen::Ref<RowMatrixXd> out, double rate_hz, const s
                    " columns for ", channels.size(), " channels");
     detail::synthesize_view({out.data(), out.rows(), out.cols(), out.outerStride(), 1}, rate_hz, channels, seed,
                             output);
+}
+
+/// @brief Discrete power-law noise of any exponent (Kasdin 1995), n x C, one column per channel.
+///
+/// Unit-variance white noise through the fractional filter (1 - z^-1)^(-alpha/2), applied as a
+/// linear FFT convolution: two-sided PSD 1 / (2 sin(pi f tau0))^alpha in units of tau0 (times tau0
+/// per Hz), ~ (2 pi f tau0)^(-alpha) well below Nyquist. alpha = 0 white, 1 flicker, 2 random walk,
+/// -1 and -2 flicker and white noise of the derivative. For rate data (fractional frequency y) the
+/// Allan deviation then has slope (alpha - 1) / 2 for -1 < alpha < 3 and -1 for alpha <= -1 (the
+/// power-law noise types of NIST SP 1065, which writes S_y ~ f^a with a = -alpha). synthesize()
+/// uses alpha = 1 for B.
+/// The record is a pure function of (seed, n, alpha); channels have independent streams.
+/// @throws allanins::invalid_argument for n < 2, channels < 1, alpha not in [-4, 4], or n beyond
+///         FFTW's int sizes.
+inline Eigen::MatrixXd power_law_noise(Eigen::Index n, double alpha, Eigen::Index channels, std::uint64_t seed) {
+    ALLANINS_CHECK(n >= 2, "power_law_noise needs n >= 2 samples, got ", n);
+    ALLANINS_CHECK(channels >= 1, "power_law_noise needs at least one channel, got ", channels);
+    Eigen::MatrixXd out(n, channels);
+    detail::power_law_view({out.data(), n, channels, 1, n}, alpha, seed);
+    return out;
 }
 
 /// @brief Welch PSD of each column of @p data (rows are samples, columns channels).

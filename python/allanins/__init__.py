@@ -16,10 +16,11 @@ from . import _core as _core_module
 if hasattr(_core_module, "synthesize"):  # built with FFTW: the compiled spectral part
     from .spectral import (B_from_psd, K_from_psd, N_from_psd, PsdResult, psd, psd_level_flicker,
                            psd_level_quantization, psd_level_rrw, psd_level_white, psd_model, synthesize)
+    from .spectral import power_law_noise
 
     __all__ += [
         "synthesize", "psd", "PsdResult", "psd_model", "psd_level_white", "psd_level_flicker", "psd_level_rrw",
-        "psd_level_quantization", "N_from_psd", "B_from_psd", "K_from_psd",
+        "psd_level_quantization", "N_from_psd", "B_from_psd", "K_from_psd", "power_law_noise",
     ]
 
 from . import units

@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike
 from . import _core
 
 __all__ = [
-    "synthesize", "psd", "PsdResult", "psd_model",
+    "synthesize", "power_law_noise", "psd", "PsdResult", "psd_model",
     "psd_level_white", "psd_level_flicker", "psd_level_rrw", "psd_level_quantization",
     "N_from_psd", "B_from_psd", "K_from_psd",
 ]
@@ -114,12 +114,7 @@ def synthesize(n: int, rate: float, *, Q: ArrayLike = 0.0, N: ArrayLike = 0.0, B
         raise TypeError(f"data_type must be 'rate' or 'increment', got {data_type!r}")
     if data_type not in _SYNTH_DATA_TYPES:
         raise ValueError(f"data_type must be 'rate' or 'increment', got {data_type!r}")
-    if seed is None:
-        seed = secrets.randbits(64)
-    elif isinstance(seed, bool) or not isinstance(seed, Integral):
-        raise TypeError(f"seed must be an integer or None, got {seed!r}")
-    elif not 0 <= int(seed) < 2**64:
-        raise ValueError(f"seed must be in [0, 2**64), got {seed}")
+    seed = _seed(seed)
     coeffs = {name: _coefficient(name, v) for name, v in (("Q", Q), ("N", N), ("B", B), ("K", K), ("R", R))}
     lengths = {name: a.size for name, a in coeffs.items() if a.size != 1}
     if len(set(lengths.values())) > 1:
@@ -129,7 +124,58 @@ def synthesize(n: int, rate: float, *, Q: ArrayLike = 0.0, N: ArrayLike = 0.0, B
     table = np.empty((channels, 5), dtype=np.float64)
     for j, name in enumerate(("Q", "N", "B", "K", "R")):
         table[:, j] = coeffs[name]
-    return _core.synthesize(int(n), float(rate), table, int(seed), data_type)
+    return _core.synthesize(int(n), float(rate), table, seed, data_type)
+
+
+def _seed(seed) -> int:
+    if seed is None:
+        return secrets.randbits(64)
+    if isinstance(seed, bool) or not isinstance(seed, Integral):
+        raise TypeError(f"seed must be an integer or None, got {seed!r}")
+    if not 0 <= int(seed) < 2**64:
+        raise ValueError(f"seed must be in [0, 2**64), got {seed}")
+    return int(seed)
+
+
+def power_law_noise(n: int, alpha: float, *, channels: int = 1, seed: Optional[int] = None) -> np.ndarray:
+    """Discrete power-law noise of any exponent (Kasdin 1995), unit white-noise variance.
+
+    Unit-variance white noise through the fractional filter (1 - z^-1)^(-alpha/2), as a linear FFT
+    convolution: the two-sided PSD is 1 / (2 sin(pi f tau0))^alpha times tau0 per Hz, about
+    (2 pi f tau0)^(-alpha) well below Nyquist. For rate (fractional-frequency) data the overlapping
+    Allan deviation has slope (alpha - 1) / 2 for -1 < alpha < 3 and -1 for alpha <= -1. NIST SP 1065
+    writes S_y ~ f^a, a = -alpha: alpha = -2 white PM, -1 flicker PM, 0 white FM, 1 flicker FM,
+    2 random-walk FM.
+
+    Parameters
+    ----------
+    n : int
+        Samples per channel, >= 2.
+    alpha : float
+        Exponent of 1/f^alpha, -4 <= alpha <= 4.
+    channels : int
+        Number of independent channels C, >= 1.
+    seed : int, optional
+        0 <= seed < 2**64; None draws a fresh one. Records depend only on (seed, n, alpha).
+
+    Returns
+    -------
+    ndarray of float64, shape (n, C)
+        C-ordered; dimensionless (scale it to the wanted level).
+
+    Raises
+    ------
+    TypeError
+        n, channels or seed not an integer, alpha not a number.
+    ValueError
+        n < 2, channels < 1, alpha outside [-4, 4] or not finite, seed out of range.
+    """
+    for name, v in (("n", n), ("channels", channels)):
+        if isinstance(v, bool) or not isinstance(v, Integral):
+            raise TypeError(f"{name} must be an integer, got {v!r}")
+    if isinstance(alpha, bool) or not isinstance(alpha, Real):
+        raise TypeError(f"alpha must be a number, got {alpha!r}")
+    return _core.power_law_noise(int(n), float(alpha), int(channels), _seed(seed))
 
 
 @dataclass

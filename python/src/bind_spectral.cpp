@@ -53,6 +53,18 @@ py::array_t<double> synthesize_py(Eigen::Index n, double rate, const Eigen::Ref<
     return out;
 }
 
+py::array_t<double> power_law_py(Eigen::Index n, double alpha, Eigen::Index channels, std::uint64_t seed) {
+    ALLANINS_CHECK(n >= 2, "power_law_noise needs n >= 2 samples, got ", n);
+    ALLANINS_CHECK(channels >= 1, "power_law_noise needs at least one channel, got ", channels);
+    py::array_t<double, py::array::c_style> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(channels)});
+    double* data = out.mutable_data();
+    {
+        py::gil_scoped_release release;
+        detail::power_law_view({data, n, channels, channels, 1}, alpha, seed);
+    }
+    return out;
+}
+
 template <typename Scalar>
 py::tuple psd_py(const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate, Eigen::Index segment_length,
                  double overlap, const std::string& detrend) {
@@ -75,6 +87,9 @@ void bind_spectral(py::module_& m) {
           py::arg("data_type"),
           "synthesize(n, rate, coeffs, seed, data_type) -> ndarray (n, C)\n\n"
           "Low-level entry point; use allanins.synthesize(). coeffs is C x 5 (Q, N, B, K, R), SI.");
+    m.def("power_law_noise", &power_law_py, py::arg("n"), py::arg("alpha"), py::arg("channels"), py::arg("seed"),
+          "power_law_noise(n, alpha, channels, seed) -> ndarray (n, C)\n\n"
+          "Low-level entry point; use allanins.power_law_noise().");
     const char* psd_doc =
         "welch_psd(data, rate, segment_length, overlap, detrend) -> (freq, psd, L, segments, resolution, enbw)\n\n"
         "Low-level entry point; use allanins.psd(). data is a C-ordered N x C array; segment_length 0 = auto.";

@@ -16,6 +16,16 @@ using allanins::WelchOptions;
 
 constexpr double kRate = 100.0;
 
+template <typename F>
+void expect_invalid(F&& f, const std::string& fragment) {
+    try {
+        f();
+        ADD_FAILURE() << "no exception; expected one naming '" << fragment << "'";
+    } catch (const allanins::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+}
+
 // Median of f(S_k, f_k) over the bins with lo <= f_k <= hi (a median: robust to the chi-squared
 // scatter of single bins).
 template <typename F>
@@ -260,17 +270,63 @@ TEST(PsdLevels, ModelOfASumIsTheSumOfTerms) {
     EXPECT_NEAR(ratio, 1.0, 0.03);
 }
 
-// ---- bad input --------------------------------------------------------------------------------------
+// ---- power-law noise of any exponent ---------------------------------------------------------------
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& fragment) {
-    try {
-        f();
-        ADD_FAILURE() << "no exception; expected one naming '" << fragment << "'";
-    } catch (const allanins::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+TEST(PowerLaw, PsdSlopeIsMinusAlpha) {
+    // log S against log f over 0.002 .. 0.05 of the rate (well below Nyquist, above the lowest bins).
+    for (double alpha : {-2.0, -1.0, 0.0, 0.5, 1.0, 1.5, 2.0}) {
+        const Eigen::MatrixXd x = allanins::power_law_noise(1 << 18, alpha, 1, 40);
+        allanins::WelchOptions o;
+        o.segment_length = 1 << 14;
+        o.detrend = allanins::Detrend::linear;
+        const auto p = allanins::welch_psd(x, 1.0, o);
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        int n = 0;
+        for (Eigen::Index k = 1; k < p.freq.size(); ++k) {
+            if (p.freq[k] < 0.002 || p.freq[k] > 0.05) continue;
+            const double lx = std::log(p.freq[k]), ly = std::log(p.psd(k, 0));
+            sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
+        }
+        const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+        EXPECT_NEAR(slope, -alpha, 0.08) << "alpha " << alpha;
+        // Level: one-sided 2 / (2 sin(pi f))^alpha at tau0 = 1, averaged over the same band.
+        double ratio = 0;
+        int m = 0;
+        for (Eigen::Index k = 1; k < p.freq.size(); ++k) {
+            if (p.freq[k] < 0.002 || p.freq[k] > 0.05) continue;
+            ratio += p.psd(k, 0) / (2.0 * std::pow(2.0 * std::sin(M_PI * p.freq[k]), -alpha)), ++m;
+        }
+        EXPECT_NEAR(ratio / m, 1.0, 0.1) << "alpha " << alpha;
     }
 }
+
+TEST(PowerLaw, StreamsPerChannelAndTheRandomWalkCase) {
+    const Eigen::MatrixXd p = allanins::power_law_noise(4096, 1.0, 3, 3);
+    ASSERT_EQ(p.rows(), 4096);
+    ASSERT_EQ(p.cols(), 3);
+    EXPECT_TRUE(p.allFinite());
+    EXPECT_FALSE((p.col(0).array() == p.col(1).array()).any());
+    // Channel 0 of three is the one-channel record of the same seed; the same call repeats exactly.
+    const Eigen::MatrixXd one = allanins::power_law_noise(4096, 1.0, 1, 3);
+    EXPECT_TRUE((p.col(0).array() == one.col(0).array()).all());
+    // alpha = 2 is the running sum of alpha = 0 with the same stream.
+    const Eigen::MatrixXd w = allanins::power_law_noise(4096, 0.0, 2, 9);
+    const Eigen::MatrixXd rw = allanins::power_law_noise(4096, 2.0, 2, 9);
+    double acc = 0;
+    for (Eigen::Index k = 0; k < 4096; ++k) {
+        acc += w(k, 1);
+        EXPECT_NEAR(rw(k, 1), acc, 1e-9) << k;
+    }
+}
+
+TEST(PowerLaw, BadArgumentsThrow) {
+    expect_invalid([] { allanins::power_law_noise(1, 1.0, 1, 0); }, "got 1");
+    expect_invalid([] { allanins::power_law_noise(10, 1.0, 0, 0); }, "got 0");
+    expect_invalid([] { allanins::power_law_noise(10, 5.0, 1, 0); }, "alpha must be in [-4, 4], got 5");
+    expect_invalid([] { allanins::power_law_noise(10, NAN, 1, 0); }, "got nan");
+}
+
+// ---- bad input --------------------------------------------------------------------------------------
 
 TEST(PsdInput, BadArgumentsThrowNamingTheValue) {
     Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(100, 0.0, 1.0);

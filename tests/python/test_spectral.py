@@ -181,6 +181,44 @@ def test_level_relations_round_trip_elementwise():
     np.testing.assert_allclose(q, 2 * (2 * np.pi * f) ** 2 * 1e-10 / RATE, rtol=1e-3)
 
 
+# ---- power-law noise -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("alpha, expected, tol", [
+    (-2.0, -1.0, 0.05),   # white PM
+    (-1.0, -1.0, 0.12),   # flicker PM: sigma^2 ~ ln(tau) / tau^2, so the slope sits a little above -1
+    (-0.5, -0.75, 0.05),
+    (0.0, -0.5, 0.05),    # white FM
+    (1.0, 0.0, 0.05),     # flicker FM
+    (2.0, 0.5, 0.05),     # random-walk FM
+])
+def test_power_law_allan_slopes(alpha, expected, tol):
+    x = allanins.power_law_noise(1 << 18, alpha, seed=3)
+    assert x.shape == (1 << 18, 1)
+    r = allanins.oadev(x[:, 0], 1.0)
+    assert abs(slope(r, 1.0, 4096.0) - expected) < tol
+
+
+def test_power_law_channels_and_seed():
+    a = allanins.power_law_noise(1000, 1.0, channels=3, seed=8)
+    b = allanins.power_law_noise(1000, 1.0, channels=3, seed=8)
+    np.testing.assert_array_equal(a, b)
+    assert a.shape == (1000, 3) and a.flags["C_CONTIGUOUS"]
+    np.testing.assert_array_equal(a[:, :1], allanins.power_law_noise(1000, 1.0, seed=8))
+
+
+@pytest.mark.parametrize("args, kwargs, exc, match", [
+    ((1, 1.0), {}, ValueError, "got 1"),
+    ((10.0, 1.0), {}, TypeError, "n must be an integer"),
+    ((10, "1"), {}, TypeError, "alpha must be a number"),
+    ((10, 4.5), {}, ValueError, r"alpha must be in \[-4, 4\], got 4.5"),
+    ((10, 1.0), dict(channels=0), ValueError, "got 0"),
+    ((10, 1.0), dict(seed=-3), ValueError, "seed must be in"),
+])
+def test_power_law_bad_input(args, kwargs, exc, match):
+    with pytest.raises(exc, match=match):
+        allanins.power_law_noise(*args, **kwargs)
+
+
 # ---- bad input ---------------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("kwargs, exc, match", [
