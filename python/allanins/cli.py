@@ -646,7 +646,7 @@ def _analyze(args: argparse.Namespace) -> int:
     prog.start(f"reading {os.path.basename(args.file.rstrip('/'))}")
     rec = io.load(args.file, gyro=args.gyro, accel=args.accel, time=args.time, gyro_unit=args.gyro_unit,
                   accel_unit=args.accel_unit, kind=args.kind, rate=args.rate, time_unit=args.time_unit,
-                  topic=args.topic, progress=prog.update)
+                  topic=args.topic, stamp=args.stamp, progress=prog.update)
     prog.done(f"({rec.n} samples)")
     if rec.n < 16:
         raise UserError(f"{args.file}: only {rec.n} samples; the Allan deviation needs at least 16")
@@ -913,6 +913,8 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--rate", type=float, metavar="HZ",
                    help="nominal sample rate, Hz (required without a time column; with one, the reference for gaps)")
     a.add_argument("--topic", help="ROS bag: the sensor_msgs/Imu topic (needed if there are several)")
+    a.add_argument("--stamp", choices=("header", "bag"), default="header",
+                   help="ROS bag: time from the messages' header.stamp (default) or the bag's receive time")
     a.add_argument("--gaps", choices=("split", "refuse", "ignore"), default="split",
                    help="missing samples: analyse the contiguous segments and combine them (split, default), exit "
                         "with the count and the first gap (refuse), or treat the record as contiguous (ignore)")

@@ -601,6 +601,8 @@ def read_rosbag(path: str, *, topic: Optional[str] = None, stamp: str = "header"
     stamp : {"header", "bag"}
         Timestamps from the messages' header.stamp (default) or the bag's receive times.
     """
+    if stamp not in ("header", "bag"):
+        raise ValueError(f"stamp must be 'header' or 'bag', got {stamp!r}")
     try:
         from rosbags.highlevel import AnyReader  # optional dependency
     except ImportError:
@@ -612,7 +614,12 @@ def read_rosbag(path: str, *, topic: Optional[str] = None, stamp: str = "header"
         raise ValueError(f"{path}: no such file or directory")
     bag_path = p.parent if p.is_file() and p.suffix in (".db3", ".mcap") else p
     try:
-        reader_cm = AnyReader([bag_path])
+        try:  # ROS 2 bags without embedded message definitions need a default type store
+            from rosbags.typesys import Stores, get_typestore
+
+            reader_cm = AnyReader([bag_path], default_typestore=get_typestore(Stores.ROS2_HUMBLE))
+        except (ImportError, TypeError):
+            reader_cm = AnyReader([bag_path])
         reader_cm.open()
     except Exception as e:  # rosbags raises its own exception types
         raise ValueError(f"{path}: not a readable ROS bag ({e})") from None
@@ -657,7 +664,8 @@ def load(path: str, **kw) -> ImuRecord:
     if os.path.isdir(path) or low.endswith((".bag", ".db3", ".mcap")):
         if not os.path.exists(path):
             raise ValueError(f"{path}: no such file or directory")
-        return read_rosbag(path, topic=kw.get("topic"), progress=kw.get("progress"))
+        return read_rosbag(path, topic=kw.get("topic"), stamp=kw.get("stamp") or "header",
+                           progress=kw.get("progress"))
     if not os.path.exists(path):
         raise ValueError(f"{path}: no such file")
     if low.endswith(".npy"):
