@@ -733,14 +733,15 @@ def _analyze(args: argparse.Namespace) -> int:
 
 def _read_trajectory(spec: str):
     if spec == "paper":
-        return paper_trajectory(), "the article's scenario"
+        return paper_trajectory(), "the article's scenario", None
     ins = _ins()
     if not os.path.isfile(spec):
         raise UserError(f"{spec}: no such file (use --trajectory paper or a CSV / .npz trajectory)")
     reader = getattr(ins, "read_trajectory", None) or getattr(ins, "load_trajectory", None)
     if reader is not None:
-        return reader(spec), spec
-    return _trajectory_from_file(spec, ins), spec
+        return reader(spec), spec, None
+    traj, span = _trajectory_from_file(spec, ins)
+    return traj, spec, span
 
 
 def _trajectory_from_file(path: str, ins):
@@ -780,12 +781,17 @@ def _trajectory_from_file(path: str, ins):
     t = np.concatenate([t, [t[-1] + 1e-9 * max(1.0, abs(t[-1]))]])
     f_b = padded(np.column_stack([cols["fx"], cols["fy"], cols["fz"]]))
     w_b = padded(np.column_stack([cols["wx"], cols["wy"], cols["wz"]]))
+    span = float(t[-2] - t[0])
     if all(k in cols for k in ("qw", "qx", "qy", "qz")):
         q = padded(np.column_stack([cols["qw"], cols["qx"], cols["qy"], cols["qz"]]))
-        return ins.SampledTrajectory.from_quaternions(t, q, f_b, w_b)
-    if all(k in cols for k in ("yaw", "pitch", "roll")):
+        traj = ins.SampledTrajectory.from_quaternions(t, q, f_b, w_b)
+    elif all(k in cols for k in ("yaw", "pitch", "roll")):
         e = padded(np.column_stack([cols["yaw"], cols["pitch"], cols["roll"]])) * _DEG
-        return ins.SampledTrajectory.from_euler(t, e, f_b, w_b)
+        traj = ins.SampledTrajectory.from_euler(t, e, f_b, w_b)
+    else:
+        traj = None
+    if traj is not None:
+        return traj, span
     raise UserError(f"{path}: give the attitude as qw qx qy qz or yaw pitch roll (deg)")
 
 
@@ -793,18 +799,25 @@ def _propagate(args: argparse.Namespace) -> int:
     from .report import OutputDir, read_sensor_file, write_json
 
     prog = Progress(not args.quiet)
-    if not (args.t_end > 0 and args.dt > 0):
+    if not (args.dt > 0) or (args.t_end is not None and not args.t_end > 0):
         raise UserError("--t-end and --dt must be positive")
-    steps = args.t_end / args.dt
-    if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
-        raise UserError(f"--t-end {args.t_end:g} s is not a whole number of --dt {args.dt:g} s steps")
     if args.sensor == "paper":
         fields, sensor_desc = paper_sensor_si(), "the article's Table 2 sensor"
     else:
         fields, sensor_desc = read_sensor_file(args.sensor, unresolved=args.unresolved), args.sensor
     if args.scale_factor_input:
         fields["accel_scale_factor_input"] = args.scale_factor_input
-    traj, traj_desc = _read_trajectory(args.trajectory)
+    traj, traj_desc, span = _read_trajectory(args.trajectory)
+    if args.t_end is None:  # the paper scenario's 600 s, or a file trajectory's whole length
+        args.t_end = 600.0 if span is None else math.floor(span / args.dt + 1e-9) * args.dt
+        if not args.t_end > 0:
+            raise UserError(f"the trajectory {traj_desc} is shorter than one --dt step")
+    steps = args.t_end / args.dt
+    if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
+        raise UserError(f"--t-end {args.t_end:g} s is not a whole number of --dt {args.dt:g} s steps")
+    if span is not None and args.t_end > span * (1.0 + 1e-12):
+        raise UserError(f"--t-end {args.t_end:g} s runs past the end of the trajectory {traj_desc} "
+                        f"({span:g} s of samples)")
     if args.times:
         try:
             times = [float(x) for x in args.times.split(",") if x.strip()]
@@ -947,7 +960,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "qw qx qy qz or yaw pitch roll (deg).")
     q.add_argument("--sensor", required=True, metavar="FILE", help="sensor errors (JSON / YAML), or `paper`")
     q.add_argument("--trajectory", default="paper", metavar="paper|FILE", help="trajectory (default paper)")
-    q.add_argument("--t-end", type=float, default=600.0, metavar="S", help="duration, s (default 600)")
+    q.add_argument("--t-end", type=float, default=None, metavar="S",
+                   help="duration, s (default: 600 for the paper scenario, the whole trajectory for a file)")
     q.add_argument("--dt", type=float, default=0.01, metavar="S", help="RK4 step, s (default 0.01)")
     q.add_argument("--mode", choices=("envelope", "covariance", "both"), default="both",
                    help="envelope: the article's deterministic model; covariance: the 1-sigma; both (default)")

@@ -297,6 +297,19 @@ def test_propagate_trajectory_file(tmp_path, attitude):
 
 
 @needs_ins
+def test_propagate_file_trajectory_length(tmp_path):
+    path = tmp_path / "level.csv"
+    path.write_text("t,fx,fy,fz,wx,wy,wz,yaw,pitch,roll\n" + "".join(f"{t},0,9.8,0,0,0,0,0,0,0\n" for t in range(0, 121)))
+    out = tmp_path / "o"
+    p = run("propagate", "--sensor", "paper", "--trajectory", path, "--t-end", 200, "--out", out, check=False)
+    assert p.returncode == 2 and "runs past the end of the trajectory" in error_line(p) and not out.exists()
+    run("propagate", "--sensor", "paper", "--trajectory", path, "--no-plot", "--out", out, "--quiet")
+    doc = json.loads((out / "propagation.json").read_text())
+    assert doc["t_end_s"] == pytest.approx(120.0)  # default: the whole trajectory
+    assert doc["propagation"]["envelope"]["times_s"][-1] == pytest.approx(120.0)
+
+
+@needs_ins
 def test_propagate_paper_sensor_matches_the_example(tmp_path):
     out = tmp_path / "o"
     p = run("propagate", "--sensor", "paper", "--no-plot", "--out", out, "--quiet")
