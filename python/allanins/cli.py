@@ -691,6 +691,14 @@ def _analyze(args: argparse.Namespace) -> int:
     print()
     print("read by the article's rule (B = sigma_min / 0.6643, N on the -1/2 line at 1 s, K on the +1/2 line at 3 s)")
     print(text_table(header, coefficient_rows(slopes, names, sensors), align="ll" + "r" * 5))
+    psd_check = _psd_white_check(data, used, timing.rate, rec.kind, fit, names, sensors)
+    if psd_check:
+        print()
+        print("cross-check: white-noise level N from the Welch PSD (mean over rate/20 .. rate/5 of the longest "
+              "segment, N = sqrt(S/2)) against the fit")
+        print(text_table(["channel", "N from PSD", "N fitted", "ratio"],
+                         [[c["channel"], f"{c['N_psd']:.4g} {c['unit']}", f"{c['N_fit']:.4g} {c['unit']}",
+                           f"{c['N_psd'] / c['N_fit']:.3f}" if c["N_fit"] > 0 else "-"] for c in psd_check]))
     kv = kalibr.kalibr_values(fit, sensors)
     print()
     print("Kalibr imu.yaml:")
@@ -718,6 +726,7 @@ def _analyze(args: argparse.Namespace) -> int:
                "allan": allan_json(r, names),
                "fit": coefficients_json(fit, names, sensors),
                "read_slopes": coefficients_json(slopes, names, sensors),
+               "psd_white_check": psd_check,
                "kalibr": kv,
                "sensor": sensor_section(fit, sensors)}
         write_json(out.path("analysis.json"), doc)
@@ -725,6 +734,30 @@ def _analyze(args: argparse.Namespace) -> int:
     print()
     print(f"wrote {', '.join(files)} in {os.path.abspath(args.out)}")
     return 0
+
+
+def _psd_white_check(data, used, rate, kind, fit, names, sensors) -> list:
+    """N from the white level of the Welch PSD of the longest segment (empty without the spectral part)."""
+    import allanins
+
+    if not hasattr(allanins, "psd"):
+        return []
+    a, b = max(used, key=lambda s: s[1] - s[0])
+    if b - a < 4096:
+        return []
+    x = data[a:b] * (rate if kind == "increment" else 1.0)  # increments per tick -> rates
+    res = allanins.psd(np.ascontiguousarray(x), rate)
+    f = np.asarray(res.freq)
+    band = (f >= rate / 20.0) & (f <= rate / 5.0)
+    if band.sum() < 3:
+        return []
+    S = np.mean(np.asarray(res.psd).reshape(len(f), -1)[band], axis=0)  # the median of chi-squared bins is biased low
+    out = []
+    for c, (nm, sn) in enumerate(zip(names, sensors)):
+        unit, _si, k = _eng(sn, "N")
+        out.append({"channel": nm, "N_psd": float(np.sqrt(S[c] / 2.0) / k), "N_fit": float(fit.N[c] / k),
+                    "unit": unit})
+    return out
 
 
 # ---------------------------------------------------------------------------------------------------

@@ -116,6 +116,9 @@ def test_analyze_csv_numbers(csv_record, tmp_path):
     assert float(kal["update_rate"]) == RATE
     assert kal["rostopic"] == "/imu0"
     assert (out / "allan.png").stat().st_size > 10_000
+    if hasattr(allanins, "psd"):  # the PSD cross-check of the white level agrees with the fit
+        for c in doc["psd_white_check"]:
+            assert c["N_psd"] == pytest.approx(c["N_fit"], rel=0.03)
     # the Allan deviation in the JSON follows N / sqrt(tau) for white noise
     allan = doc["allan"]
     tau = np.array(allan["tau_s"])
