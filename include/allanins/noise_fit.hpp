@@ -23,8 +23,12 @@
 ///   than octave the points are more correlated still: fit an octave-grid result.
 /// - Model selection. Terms the data do not support are eliminated one at a time (backward
 ///   elimination: the fitted term with the smallest c_j / sd(c_j), if below 2, is held at zero and the
-///   fit repeated), so that an absent term does not spread its uncertainty over the others.
-/// - Resolution. A term is resolved when it survives the elimination: c_j > 2 sd(c_j). Its value is
+///   fit repeated), so that an absent term does not spread its uncertainty over the others. A term
+///   must also stay above 2 sd when any single point is left out (a leave-one-out check): the last
+///   points of a curve have 1 to 4 degrees of freedom and a skewed distribution that the Gaussian
+///   weights understate, and one of them must not make a term "resolved" by itself.
+/// - Resolution. A term is resolved when it survives the elimination: c_j > 2 sd(c_j), also with any
+///   one point left out. Its value is
 ///   sqrt(c_j) and its 1-sigma uncertainty sd(c_j) / (2 sqrt(c_j)). An eliminated term is reported as a
 ///   one-sided 95 % upper bound, sqrt(max(c_j', 0) + 1.645 sd(c_j')), where c_j' and sd(c_j') come from
 ///   the unconstrained fit of all five terms at the final weights (any of the other unresolved terms
@@ -327,7 +331,31 @@ inline NoiseCoefficients fit_noise(const AllanResult& r, const ConfidenceResult&
                     worst = j;
                 }
             }
-            if (worst < 0) break;
+            if (worst < 0) {
+                // robustness: each fitted term must stay significant when any one point is left out, so
+                // that no single few-EDF point at the end of the curve (a chi-squared variable with 1 or 2
+                // degrees of freedom is often 3 times its mean) makes a term "resolved"
+                Eigen::VectorXd min_z = Eigen::VectorXd::Constant(kNoiseTerms, std::numeric_limits<double>::infinity());
+                for (Eigen::Index k = 0; k < n && n > 1; ++k) {
+                    Eigen::MatrixXd Ak(n - 1, kNoiseTerms);
+                    Eigen::VectorXd bk(n - 1);
+                    Ak << Aw.topRows(k), Aw.bottomRows(n - 1 - k);
+                    bk << bw.head(k), bw.tail(n - 1 - k);
+                    const Eigen::VectorXd ck = detail::ls_solve(Ak, bk, passive);
+                    const Eigen::MatrixXd covk = inflate(detail::ls_covariance(Ak, passive));
+                    for (int j = 0; j < kNoiseTerms; ++j) {
+                        if (!passive[static_cast<std::size_t>(j)]) continue;
+                        const double sd = std::sqrt(std::max(covk(j, j), 0.0));
+                        min_z[j] = std::min(min_z[j], sd > 0.0 ? ck[j] / sd : 0.0);
+                    }
+                }
+                for (int j = 0; j < kNoiseTerms; ++j)
+                    if (passive[static_cast<std::size_t>(j)] && min_z[j] <= worst_z) {
+                        worst_z = min_z[j];
+                        worst = j;
+                    }
+                if (worst < 0) break;
+            }
             allowed[static_cast<std::size_t>(worst)] = false;
             bool any = false;
             for (bool v : allowed) any = any || v;
