@@ -446,9 +446,8 @@ def _table2(fit, slopes, truth_eng: Dict[str, Sequence[float]]) -> str:
 
 def _demo(args: argparse.Namespace) -> int:
     import allanins
-    from . import kalibr
     from .noise import fit_noise, read_slopes
-    from .report import OutputDir, sensor_section, write_json
+    from .report import OutputDir
 
     if not hasattr(allanins, "synthesize"):
         raise UserError("this build of allanins has no noise synthesis (built without FFTW)")
@@ -500,6 +499,15 @@ def _demo(args: argparse.Namespace) -> int:
                   "4 h record measures (MODEL.md section 2): such bias instabilities can only be bounded.")
         else:
             print("every N and B term is resolved by this record (fit).")
+        misled = [c for c in range(6) for t in ("B",) if bool(slopes.resolved[t][c]) and not bool(fit.resolved[t][c])]
+        if misled:
+            parts = []
+            for c in misled:
+                _u, _si, f = _eng(_SENSORS[c], "B")
+                parts.append(f"{_CHANNELS[c]} {slopes.B[c] / f:.3g} {_u} ({slopes.B[c] / B_si[c]:.2g} x the truth)")
+            print("the article's minimum rule still prints a bias instability for " + ", ".join(parts)
+                  + ", a value the record does not determine (MODEL.md section 2: a pure white-noise record read "
+                  "this way gives 'bias instabilities' of the same size).")
 
         times = [100.0 * k for k in range(1, 7)]
         try:
