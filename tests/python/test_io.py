@@ -299,3 +299,29 @@ def test_output_dir_leaves_nothing_on_failure(tmp_path):
             fh.write("x")
     assert (out / "a.txt").read_text() == "x"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+@needs_fit
+def test_plots_write_png_without_warnings(tmp_path):
+    pytest.importorskip("matplotlib")
+    from allanins import plotting
+
+    rate = 100.0
+    x = np.c_[white(50_000, 2e-3, 2, 13, rate), white(50_000, 1e-5, 1, 14, rate)]
+    r = allanins.oadev(x, rate=rate)
+    sensors = ["accel", "accel", "gyro"]
+    fit = allanins.fit_noise(r, sensors=sensors)
+    slopes = allanins.read_slopes(r, sensors=sensors)
+    p = plotting.plot_allan(r, ["ax", "ay", "gz"], sensors, str(tmp_path / "a.png"), fit=fit, slopes=slopes,
+                            truth={"N": np.array([2e-3, 2e-3, 1e-5])}, title="t")
+    assert (tmp_path / "a.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.endswith("a.png")
+    t = np.linspace(0, 10, 11)
+    run = {"t": t, "dS": np.c_[t, t, t], "dV": np.c_[t, t, t], "dalpha": np.c_[t, t, t] * 1e-4}
+    p = plotting.plot_errors({"envelope": run, "covariance 1-sigma": run}, str(tmp_path / "e.png"),
+                             published={"t": [5.0], "dS": [[5.0, 5.0, 5.0]]})
+    assert (tmp_path / "e.png").read_bytes()[:4] == b"\x89PNG" and p.endswith("e.png")
+    # the model curve is the five-term sum (MODEL.md eq. 2)
+    tau = np.array([1.0, 10.0])
+    np.testing.assert_allclose(plotting.allan_model(tau, N=2.0), 2.0 / np.sqrt(tau))
+    np.testing.assert_allclose(plotting.allan_model(tau, B=1.0), np.sqrt(2 * np.log(2) / np.pi) * np.ones(2))
+    np.testing.assert_allclose(plotting.allan_model(tau, K=3.0), 3.0 * np.sqrt(tau / 3.0))
