@@ -18,4 +18,16 @@ add_test(NAME consumer.add_subdirectory
         -DWORK_DIR=${_work}/add_subdirectory
         -DGENERATOR=${CMAKE_GENERATOR}
         -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(consumer.find_package consumer.add_subdirectory PROPERTIES TIMEOUT 600)
+# The C++ example of examples/: the article's scenario through the installed package.
+add_test(NAME consumer.example_paper_scenario
+    COMMAND ${CMAKE_COMMAND}
+        -DMODE=find_package
+        -DALLANINS_BINARY_DIR=${PROJECT_BINARY_DIR}
+        -DALLANINS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+        -DCONSUMER_DIR=${PROJECT_SOURCE_DIR}/examples/paper_scenario
+        -DWORK_DIR=${_work}/example_paper_scenario
+        -DEXECUTABLE=paper_scenario
+        -DGENERATOR=${CMAKE_GENERATOR}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(consumer.find_package consumer.add_subdirectory consumer.example_paper_scenario
+                     PROPERTIES TIMEOUT 600)
