@@ -53,9 +53,16 @@ TEST(SynthFit, Table2RoundTrip4hAt100Hz) {
             EXPECT_TRUE(std::isfinite(f.value(c, j)));
         }
     }
-    // the article's minimum rule overstates the gyro B
-    const auto s = allanins::read_slopes(r, ci, 0.0);
-    for (int c = 3; c < 6; ++c) EXPECT_GT(s.value(c, 2), specs[static_cast<std::size_t>(c)].B) << "channel " << c;
+    // the article's minimum rule overstates the gyro B: on the well-determined points (edf >= 5) on every
+    // gyro, and with every point (the plain rule) on average
+    const auto s = allanins::read_slopes(r, ci);
+    const auto plain = allanins::read_slopes(r, ci, 0.0);
+    double ratio = 0.0;
+    for (int c = 3; c < 6; ++c) {
+        EXPECT_GT(s.value(c, 2), 1.2 * specs[static_cast<std::size_t>(c)].B) << "channel " << c;
+        ratio += plain.value(c, 2) / specs[static_cast<std::size_t>(c)].B / 3.0;
+    }
+    EXPECT_GT(ratio, 1.5);
 }
 
 }  // namespace

@@ -82,6 +82,19 @@ def test_noise_identification_of_power_laws():
         assert np.all(r.alpha[r.m <= 128] == alpha)
 
 
+def test_phase_rate_and_increment_inputs_agree():
+    y = nbs1000()
+    x = np.concatenate([[0.0], np.cumsum(y)])
+    rr = allanins.oadev(y, 1.0)
+    rp = allanins.oadev(x, 1.0, data_type="phase")
+    ri = allanins.oadev(y * 0.5, 2.0, data_type="increment")  # increments of a rate y sampled at 2 Hz
+    np.testing.assert_array_equal(rr.alpha, rp.alpha)
+    np.testing.assert_allclose(rr.dev_lo, rp.dev_lo, rtol=1e-9)
+    np.testing.assert_allclose(rr.dev_hi, rp.dev_hi, rtol=1e-9)
+    np.testing.assert_array_equal(rr.alpha, ri.alpha)
+    np.testing.assert_allclose(rr.edf, ri.edf, rtol=1e-12)
+
+
 def test_confidence_none_and_bad_levels():
     y = np.random.default_rng(0).standard_normal(1000)
     r = allanins.oadev(y, 1.0, confidence=None)

@@ -144,9 +144,10 @@ def test_gyro_bias_instability_is_not_resolved_by_4h(table2_4h):
     assert not np.any(fit.resolved.B[3:])
     assert np.all(fit.B[3:] >= B_TRUE[3:])          # the upper bound holds the truth
     assert np.all(np.isfinite(fit.B)) and np.all(np.isfinite(fit.sigma.B))
-    # the article's minimum rule, with every point (plain) or the well-determined ones, overstates it
-    assert np.all(plain.B[3:] > B_TRUE[3:])
+    # the article's minimum rule overstates it: on the well-determined points (edf >= 5) on every gyro,
+    # on every point (the plain rule, whose last points scatter by factors of 2) on average
     assert np.all(read.B[3:] > 1.2 * B_TRUE[3:])
+    assert np.mean(plain.B[3:] / B_TRUE[3:]) > 1.5
     assert not np.any(read.resolved.B[3:])
 
 
