@@ -152,10 +152,10 @@ def test_gyro_bias_instability_is_not_resolved_by_4h(table2_4h):
 
 
 @needs_synthesis
-@pytest.mark.slow
 def test_coverage_of_the_68_percent_intervals_over_100_seeds():
-    # 1 h records instead of 4 h keep this under a minute: the accelerometer floors (about 90 s) and
-    # the -1/2 slopes are resolved at 1 h as at 4 h, and the intervals' calibration is what is tested.
+    # 1 h records instead of 4 h keep this at about 20 s: the accelerometer floors (about 90 s) and the
+    # -1/2 slopes are resolved at 1 h as at 4 h, and the intervals' calibration is what is tested
+    # (bench/README_fit.md gives the same check on 4 h records).
     rate, n, seeds = 100.0, 360_000, 100
     hit_n, hit_b = np.zeros(6), np.zeros(3)
     for s in range(seeds):
