@@ -29,5 +29,17 @@ add_test(NAME consumer.example_paper_scenario
         -DEXECUTABLE=paper_scenario
         -DGENERATOR=${CMAKE_GENERATOR}
         -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(consumer.find_package consumer.add_subdirectory consumer.example_paper_scenario
-                     PROPERTIES TIMEOUT 600)
+set(_consumer_tests consumer.find_package consumer.add_subdirectory consumer.example_paper_scenario)
+if(TARGET allanins::spectral)
+    add_test(NAME consumer.find_package_spectral
+        COMMAND ${CMAKE_COMMAND}
+            -DMODE=find_package
+            -DALLANINS_BINARY_DIR=${PROJECT_BINARY_DIR}
+            -DALLANINS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/spectral
+            -DWORK_DIR=${_work}/spectral
+            -DGENERATOR=${CMAKE_GENERATOR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+    list(APPEND _consumer_tests consumer.find_package_spectral)
+endif()
+set_tests_properties(${_consumer_tests} PROPERTIES TIMEOUT 600)
