@@ -464,7 +464,7 @@ public:
         ALLANINS_CHECK(m_ >= 1 && m_ <= MaxCols, "ins_envelope_batch: between 1 and ", MaxCols, " columns, got ", m_);
         Ra_.resize(3, m_); Ka_.resize(3, m_); Na_.resize(3, m_); Rg_.resize(3, m_); Kg_.resize(3, m_); Ng_.resize(3, m_);
         ca_.resize(3, m_); cg_.resize(3, m_); Qa_.resize(3, m_); Qg_.resize(3, m_);
-        E0a_.resize(3, m_); E0g_.resize(3, m_); qV_.resize(3, m_); qA_.resize(3, m_);
+        E0a_.setZero(3, m_); E0g_.setZero(3, m_); qV_.setZero(3, m_); qA_.setZero(3, m_);
         for (Eigen::Index j = 0; j < m_; ++j) {
             const ins_terms<Scalar>& T = terms_[static_cast<std::size_t>(j)];
             ca_.col(j) = T.c_a; cg_.col(j) = T.c_g; Ra_.col(j) = T.R_a; Rg_.col(j) = T.R_g;
@@ -566,16 +566,16 @@ private:
 
 /// The nine states as three 3-vectors: RK4 over this struct compiles to plain scalar code (faster
 /// than a 9-vector whose 3-blocks are written one by one, which defeats store forwarding).
-template <typename Scalar>
+template <typename Scalar, int Cols = 1>
 struct ins_state {
-    ins_vec3<Scalar> V, S, A;
+    Eigen::Matrix<Scalar, 3, Cols> V, S, A;
 };
-template <typename Scalar>
-inline ins_state<Scalar> operator+(const ins_state<Scalar>& a, const ins_state<Scalar>& b) {
+template <typename Scalar, int Cols>
+inline ins_state<Scalar, Cols> operator+(const ins_state<Scalar, Cols>& a, const ins_state<Scalar, Cols>& b) {
     return {a.V + b.V, a.S + b.S, a.A + b.A};
 }
-template <typename Scalar>
-inline ins_state<Scalar> operator*(Scalar k, const ins_state<Scalar>& a) {
+template <typename Scalar, int Cols>
+inline ins_state<Scalar, Cols> operator*(Scalar k, const ins_state<Scalar, Cols>& a) {
     return {k * a.V, k * a.S, k * a.A};
 }
 
@@ -586,59 +586,152 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
                          std::size_t n_steps, Observer&& observer) {
     using V3 = ins_vec3<Scalar>;
     using St = ins_state<Scalar>;
-    // A plain functor (members, not captured references) so the compiler keeps the forcing in registers.
-    struct Rhs {
+    // Time-invariant inputs: the forcing is a polynomial in u (coefficients rotated and doubled once),
+    // evaluated inline by Horner at every stage; cheaper than caching it.
+    struct RhsConst {
+        V3 f_g, e0a, e0g, Ra, Ka, Na, Rg, Kg, Ng;
+        ins_mat3<Scalar> C;
+        EIGEN_STRONG_INLINE St operator()(Scalar u, const St& x) const {
+            const Scalar two_u = Scalar(2) * u;
+            return {two_u * x.A.cross(f_g) - (Na + u * (e0a + u * (Ka + u * Ra))), two_u * x.V,
+                    Ng + u * (e0g + u * (Kg + u * Rg))};
+        }
+        const ins_mat3<Scalar>& C_at(Scalar) const { return C; }
+    };
+    // Time-varying inputs: sample the trajectory once per distinct stage time (stages 2 and 3 share one,
+    // stage 1 is the previous stage 4).
+    struct RhsSampled {
         const Trajectory<Scalar>* traj;
         const ins_terms<Scalar>* T;
         Scalar t_start;
-        bool constant;
         ins_mat3<Scalar> C = ins_mat3<Scalar>::Identity();
-        V3 f_g = V3::Zero(), e0a = V3::Zero(), e0g = V3::Zero();
-        V3 Ra = V3::Zero(), Ka = V3::Zero(), Na = V3::Zero(), Rg = V3::Zero(), Kg = V3::Zero(), Ng = V3::Zero();
-        V3 qV = V3::Zero(), qA = V3::Zero();
+        V3 f_g = V3::Zero(), qV = V3::Zero(), qA = V3::Zero();
         Scalar cached_u = std::numeric_limits<Scalar>::quiet_NaN();
-
-        void sample_inputs(Scalar t) {
-            const TrajectorySample<Scalar> s = traj->sample(t_start + t);
-            C = s.C_gb;
-            f_g.noalias() = s.C_gb * s.f_b;
-            e0a.noalias() = T->A_a * (T->kinematic ? traj->kinematic_acceleration_b(s) : s.f_b);
-            e0a += T->c_a;
-            e0g = T->c_g;
-            if (T->gyro_matrix) e0g.noalias() += T->A_g * s.omega_b;
-        }
-        EIGEN_STRONG_INLINE void forcing(Scalar u) {
+        void forcing(Scalar u) {
             if (u == cached_u) return;
             cached_u = u;
             const Scalar t = u * u, two_u = Scalar(2) * u;
-            if (constant) {  // polynomials in u, coefficients rotated and doubled once (Horner)
-                qV = -(Na + u * (e0a + u * (Ka + u * Ra)));
-                qA = Ng + u * (e0g + u * (Kg + u * Rg));
-            } else {
-                sample_inputs(t);
-                qV.noalias() = -(C * (two_u * (e0a + t * Ra + u * Ka) + Na));
-                qA.noalias() = C * (two_u * (e0g + t * Rg + u * Kg) + Ng);
-            }
+            const TrajectorySample<Scalar> s = traj->sample(t_start + t);
+            C = s.C_gb;
+            f_g.noalias() = s.C_gb * s.f_b;
+            V3 ea = T->A_a * (T->kinematic ? traj->kinematic_acceleration_b(s) : s.f_b);
+            ea += T->c_a + t * T->R_a + u * T->K_a;
+            V3 eg = T->c_g + t * T->R_g + u * T->K_g;
+            if (T->gyro_matrix) eg.noalias() += T->A_g * s.omega_b;
+            qV.noalias() = -(C * (two_u * ea + T->n_a));
+            qA.noalias() = C * (two_u * eg + T->n_g);
         }
-        EIGEN_STRONG_INLINE St operator()(Scalar u, const St& x) {
+        St operator()(Scalar u, const St& x) {
             forcing(u);
             const Scalar two_u = Scalar(2) * u;
             return {two_u * x.A.cross(f_g) + qV, two_u * x.V, qA};
         }
+        const ins_mat3<Scalar>& C_at(Scalar u) {
+            forcing(u);
+            return C;
+        }
     };
-    Rhs rhs{&traj, &T, t_start, traj.inputs_constant()};
-    rhs.Ra = T.R_a; rhs.Ka = T.K_a; rhs.Na = T.n_a; rhs.Rg = T.R_g; rhs.Kg = T.K_g; rhs.Ng = T.n_g;
-    if (rhs.constant) {
-        rhs.sample_inputs(Scalar(0));
-        const ins_mat3<Scalar> C = rhs.C;
-        rhs.e0a = Scalar(2) * (C * rhs.e0a); rhs.e0g = Scalar(2) * (C * rhs.e0g);
-        rhs.Ra = Scalar(2) * (C * rhs.Ra); rhs.Ka = Scalar(2) * (C * rhs.Ka); rhs.Na = C * rhs.Na;
-        rhs.Rg = Scalar(2) * (C * rhs.Rg); rhs.Kg = Scalar(2) * (C * rhs.Kg); rhs.Ng = C * rhs.Ng;
-    }
     const bool has_q = !T.Q_a.isZero(Scalar(0)) || !T.Q_g.isZero(Scalar(0));
-    St x{V3::Zero(), V3::Zero(), V3::Zero()};
-    Vector9<Scalar> y = Vector9<Scalar>::Zero();
-    observer(std::size_t(0), Scalar(0), static_cast<const Vector9<Scalar>&>(y));
+    auto loop = [&](auto& rhs) {
+        St x{V3::Zero(), V3::Zero(), V3::Zero()};
+        Vector9<Scalar> y = Vector9<Scalar>::Zero();
+        observer(std::size_t(0), Scalar(0), static_cast<const Vector9<Scalar>&>(y));
+        const Scalar du_max = ins_max_du(dt);
+        Scalar u = Scalar(0);
+        for (std::size_t k = 0; k < n_steps; ++k) {
+            const Scalar u0 = u;
+            const Scalar u1 = std::sqrt(static_cast<Scalar>(k + 1) * dt);
+            const Scalar span = u1 - u0;
+            if (span > du_max) {  // only within the first second: sub-steps of at most du_max
+                const std::size_t m = static_cast<std::size_t>(std::ceil(span / du_max));
+                for (std::size_t j = 1; j <= m; ++j) {
+                    const Scalar target = (j == m) ? u1 : u0 + span * static_cast<Scalar>(j) / static_cast<Scalar>(m);
+                    const Scalar h = target - u;
+                    x = rk4_step(rhs, u, x, h);
+                    u = u + h;  // the same rounding as rk4_step's last stage (cache hit next step)
+                }
+            } else {
+                x = rk4_step(rhs, u, x, span);
+                u = u + span;
+            }
+            if (has_q) {
+                const ins_mat3<Scalar>& C = rhs.C_at(u);
+                y << x.V - C * T.Q_a, x.S, x.A + C * T.Q_g;
+            } else {
+                y << x.V, x.S, x.A;
+            }
+            observer(k + 1, static_cast<Scalar>(k + 1) * dt, static_cast<const Vector9<Scalar>&>(y));
+        }
+    };
+    if (traj.inputs_constant()) {
+        const TrajectorySample<Scalar> s = traj.sample(t_start);
+        RhsConst rhs;
+        rhs.C = s.C_gb;
+        const ins_mat3<Scalar>& C = rhs.C;
+        rhs.f_g = C * s.f_b;
+        V3 e0a = T.A_a * (T.kinematic ? traj.kinematic_acceleration_b(s) : s.f_b) + T.c_a;
+        V3 e0g = T.c_g;
+        if (T.gyro_matrix) e0g += T.A_g * s.omega_b;
+        rhs.e0a = Scalar(2) * (C * e0a);
+        rhs.e0g = Scalar(2) * (C * e0g);
+        rhs.Ra = Scalar(2) * (C * T.R_a);
+        rhs.Ka = Scalar(2) * (C * T.K_a);
+        rhs.Na = C * T.n_a;
+        rhs.Rg = Scalar(2) * (C * T.R_g);
+        rhs.Kg = Scalar(2) * (C * T.K_g);
+        rhs.Ng = C * T.n_g;
+        loop(rhs);
+    } else {
+        RhsSampled rhs{&traj, &T, t_start};
+        loop(rhs);
+    }
+}
+
+/// Cols envelope runs at once for time-invariant inputs (Horner forcing inline, fixed-size 3 x Cols
+/// blocks, no allocation); observer(k, t_k, X_k) with X_k 9 x Cols. Same scheme as ins_envelope_kernel
+/// (quantization terms ignored: used for the random-constant components only).
+template <int Cols, typename Scalar, typename Observer>
+void ins_envelope_const_multi(const Trajectory<Scalar>& traj, const std::vector<ins_terms<Scalar>>& terms,
+                              Scalar t_start, Scalar dt, std::size_t n_steps, Observer&& observer) {
+    using B = Eigen::Matrix<Scalar, 3, Cols>;
+    using St = ins_state<Scalar, Cols>;
+    struct Rhs {
+        ins_mat3<Scalar> fx;
+        B e0a, e0g, Ra, Ka, Na, Rg, Kg, Ng;
+        EIGEN_STRONG_INLINE St operator()(Scalar u, const St& x) const {
+            const Scalar two_u = Scalar(2) * u;
+            St d;
+            d.V.noalias() = (-two_u) * (fx * x.A);
+            d.V -= Na + u * (e0a + u * (Ka + u * Ra));
+            d.S = two_u * x.V;
+            d.A = Ng + u * (e0g + u * (Kg + u * Rg));
+            return d;
+        }
+    };
+    ALLANINS_ASSERT(terms.size() == std::size_t(Cols));
+    const TrajectorySample<Scalar> s = traj.sample(t_start);
+    const ins_mat3<Scalar> C = s.C_gb;
+    const ins_vec3<Scalar> f = C * s.f_b;
+    Rhs rhs;
+    rhs.fx << Scalar(0), -f(2), f(1), f(2), Scalar(0), -f(0), -f(1), f(0), Scalar(0);
+    const ins_vec3<Scalar> ua_kin = traj.kinematic_acceleration_b(s);
+    for (int j = 0; j < Cols; ++j) {
+        const ins_terms<Scalar>& T = terms[static_cast<std::size_t>(j)];
+        ins_vec3<Scalar> e0a = T.A_a * (T.kinematic ? ua_kin : s.f_b) + T.c_a;
+        ins_vec3<Scalar> e0g = T.c_g;
+        if (T.gyro_matrix) e0g += T.A_g * s.omega_b;
+        rhs.e0a.col(j) = Scalar(2) * (C * e0a);
+        rhs.e0g.col(j) = Scalar(2) * (C * e0g);
+        rhs.Ra.col(j) = Scalar(2) * (C * T.R_a);
+        rhs.Ka.col(j) = Scalar(2) * (C * T.K_a);
+        rhs.Na.col(j) = C * T.n_a;
+        rhs.Rg.col(j) = Scalar(2) * (C * T.R_g);
+        rhs.Kg.col(j) = Scalar(2) * (C * T.K_g);
+        rhs.Ng.col(j) = C * T.n_g;
+    }
+    St x{B::Zero(), B::Zero(), B::Zero()};
+    Eigen::Matrix<Scalar, 9, Cols> X = Eigen::Matrix<Scalar, 9, Cols>::Zero();
+    observer(std::size_t(0), Scalar(0), static_cast<const Eigen::Matrix<Scalar, 9, Cols>&>(X));
     const Scalar du_max = ins_max_du(dt);
     Scalar u = Scalar(0);
     for (std::size_t k = 0; k < n_steps; ++k) {
@@ -650,16 +743,10 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
             const Scalar target = (j == m) ? u1 : u0 + span * static_cast<Scalar>(j) / static_cast<Scalar>(m);
             const Scalar h = target - u;
             x = rk4_step(rhs, u, x, h);
-            u = u + h;  // the same rounding as rk4_step's last stage: the next first stage hits the cache
+            u = u + h;
         }
-        V3 yV = x.V, yA = x.A;
-        if (has_q) {
-            rhs.forcing(u);
-            yV.noalias() -= rhs.C * T.Q_a;
-            yA.noalias() += rhs.C * T.Q_g;
-        }
-        y << yV, x.S, yA;
-        observer(k + 1, static_cast<Scalar>(k + 1) * dt, static_cast<const Vector9<Scalar>&>(y));
+        X << x.V, x.S, x.A;
+        observer(k + 1, static_cast<Scalar>(k + 1) * dt, static_cast<const Eigen::Matrix<Scalar, 9, Cols>&>(X));
     }
 }
 
@@ -930,8 +1017,52 @@ Propagation<Scalar> ins_covariance_record(const Trajectory<Scalar>& traj, const 
                 if (wants(k)) p.t(row++) = static_cast<Scalar>(k) * opt.dt;
     }
     // 2. random constants: deterministic response of each component (one batched run), squared
-    const auto comps = ins_random_constant_components(s);
-    if (!comps.empty()) {
+    auto comps = ins_random_constant_components(s);
+    if (!comps.empty() && traj.inputs_constant()) {
+        // drop the components whose forcing vanishes on this trajectory (e.g. gyro scale factor at omega = 0)
+        const TrajectorySample<Scalar> s0 = traj.sample(t_start);
+        const ins_vec3<Scalar> ua_kin = traj.kinematic_acceleration_b(s0);
+        comps.erase(std::remove_if(comps.begin(), comps.end(),
+                                   [&](const SensorErrors<Scalar>& c) {
+                                       const ins_terms<Scalar> T = ins_make_terms(c, false);
+                                       const ins_vec3<Scalar> ea = T.A_a * (T.kinematic ? ua_kin : s0.f_b) + T.c_a;
+                                       const ins_vec3<Scalar> eg = T.A_g * s0.omega_b + T.c_g;
+                                       return ea.isZero(Scalar(0)) && eg.isZero(Scalar(0)) && T.R_a.isZero(Scalar(0)) &&
+                                              T.R_g.isZero(Scalar(0));
+                                   }),
+                    comps.end());
+    }
+    if (!comps.empty() && traj.inputs_constant()) {
+        // one pass over fixed-size 3 x Cols blocks (padded with zero terms): unrolled, allocation-free
+        auto run_group = [&](auto cols_tag, std::size_t g0) {
+            constexpr int Cols = decltype(cols_tag)::value;
+            std::vector<ins_terms<Scalar>> terms;
+            for (std::size_t j = g0; j < g0 + Cols; ++j)
+                terms.push_back(j < comps.size() ? ins_make_terms(comps[j], false) : ins_terms<Scalar>{});
+            Eigen::Index row = 0;
+            ins_stride wants{stride, n};
+            ins_envelope_const_multi<Cols>(traj, terms, t_start, opt.dt, n,
+                                           [&](std::size_t k, Scalar, const Eigen::Matrix<Scalar, 9, Cols>& X) {
+                                               if (!wants(k)) return;
+                                               var.row(row) += X.cwiseAbs2().rowwise().sum().transpose();
+                                               if (k == n) P_end += X * X.transpose();
+                                               ++row;
+                                           });
+        };
+        for (std::size_t g0 = 0; g0 < comps.size(); g0 += 16) {
+            const std::size_t left = comps.size() - g0;
+            if (left <= 3)
+                run_group(std::integral_constant<int, 3>{}, g0);
+            else if (left <= 6)
+                run_group(std::integral_constant<int, 6>{}, g0);
+            else if (left <= 9)
+                run_group(std::integral_constant<int, 9>{}, g0);
+            else if (left <= 12)
+                run_group(std::integral_constant<int, 12>{}, g0);
+            else
+                run_group(std::integral_constant<int, 16>{}, g0);
+        }
+    } else if (!comps.empty()) {
         std::vector<ins_terms<Scalar>> terms;
         for (const auto& c : comps) terms.push_back(ins_make_terms(c, false));
         Eigen::Index row = 0;
