@@ -36,6 +36,10 @@ target_compile_options(allanins_build_flags INTERFACE
     $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 if(ALLANINS_NATIVE)
     target_compile_options(allanins_build_flags INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+    # GCC 12's AVX-512 intrinsic headers trip -Wmaybe-uninitialized inside Eigen's packet code (a known
+    # false positive: _mm256_undefined_pd); keep the build log readable.
+    target_compile_options(allanins_build_flags INTERFACE
+        $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-uninitialized>)
 endif()
 if(ALLANINS_OPENMP)
     find_package(OpenMP COMPONENTS CXX)
