@@ -12,13 +12,18 @@
 ///   2 sigma^4 / nu (chi-squared). The weight of point k is nu_k / (2 m_k^2) with m_k the model value:
 ///   iteratively reweighted (5 passes, starting from the observed s_k^2), because weights from the
 ///   observed values would favour the points that happen to fall low and bias every coefficient down.
-///   nu_k is the Greenhall-Riley EDF of confidence.hpp, for the noise identified at that tau.
+///   nu_k is the Greenhall-Riley EDF of confidence.hpp, for the noise identified at that tau, except
+///   that the noise type is not allowed to get whiter with tau: in a sum of power-law noises the
+///   dominant type can only get redder as tau grows, and a whiter identification at the end of the
+///   curve (the B1 ratio of a handful of averages, e.g. flicker phase at 7 h on a gyro) would give that
+///   point the far larger EDF of phase noise. The intervals themselves keep Stable32's identification.
+///   (When ci.alpha is empty, ci.edf is used as given.)
 /// - Correlation. Overlapping estimates at neighbouring taus of an octave grid are correlated, which a
 ///   diagonal weight ignores; the covariance of c from (A' W A)^-1 is then too optimistic. Its entries
 ///   are inflated per term: by kCorrelationInflation = 2 (variance) for Q and N, and by
 ///   kLongTauInflation = 3 for B, K and R, whose long-tau points share the slow fluctuations of one
 ///   record (a flicker record's low-frequency content moves them all together). These are the factors
-///   that bring the coverage of the 68 % intervals of N and B to 68 % (57-75 % per channel over 100
+///   that bring the coverage of the 68 % intervals of N and B to 68 % (56-75 % per channel over 100
 ///   seeds, tests/python/test_noise.py) on synthetic records of the MODEL.md sensors. On a denser grid
 ///   than octave the points are more correlated still: fit an octave-grid result.
 /// - Model selection. Terms the data do not support are eliminated one at a time (backward
@@ -28,13 +33,16 @@
 ///   points of a curve have 1 to 4 degrees of freedom and a skewed distribution that the Gaussian
 ///   weights understate, and one of them must not make a term "resolved" by itself.
 /// - Resolution. A term is resolved when it survives the elimination: c_j > 2 sd(c_j), also with any
-///   one point left out. Its value is
-///   sqrt(c_j) and its 1-sigma uncertainty sd(c_j) / (2 sqrt(c_j)). An eliminated term is reported as a
-///   one-sided 95 % upper bound, sqrt(max(c_j', 0) + 1.645 sd(c_j')), where c_j' and sd(c_j') come from
-///   the unconstrained fit of all five terms at the final weights (any of the other unresolved terms
-///   could hide it too); its "uncertainty" is sqrt(sd(c_j')), the scale of the coefficient at one
-///   standard deviation of its square. Nothing is NaN: a channel with no usable point is rejected with
-///   an exception.
+///   one point left out. Its value is sqrt(c_j) and its 1-sigma uncertainty sd(c_j) / (2 sqrt(c_j)).
+///   (R is a magnitude: the Allan variance does not see the sign of a ramp.) An eliminated term is reported as a
+///   one-sided 95 % upper bound: the smaller of sqrt(max(c_j', 0) + 1.645 sd(c_j')), where c_j' and
+///   sd(c_j') come from the unconstrained fit of all five terms at the final weights (any of the other
+///   unresolved terms could hide it too; used when there are at least five points), and the curve
+///   bound min_k sqrt(U_k / a_j(tau_k)), U_k the 95 % chi-squared upper limit of sigma^2 at point k and
+///   a_j the term's basis function (the term alone cannot exceed the curve). Its "uncertainty" is
+///   sqrt(sd(c_j')), the scale of the coefficient at one standard deviation of its square (the bound
+///   itself when the five-term fit is not determined). Nothing is NaN or infinite: a channel with no
+///   usable point is rejected with an exception.
 /// - Reading slopes (read_slopes): the procedure of the article and of MATLAB's allanvar example.
 ///   The local slope of log sigma over log tau is taken by central differences. For Q, N, K, R the
 ///   points whose slope is within kSlopeTolerance (0.1) of -1, -1/2, +1/2, +1 define a line of that
@@ -46,8 +54,9 @@
 ///   resolved only when the minimum is interior (not the first or last point) with a slope within the
 ///   tolerance. Only points with at least min_edf (default 5) equivalent degrees of freedom are read:
 ///   the last points of a curve rest on one or two differences and scatter by factors of 2 or more,
-///   which the plain rule (min_edf = 0) reads as slopes and minima. Uncertainties come from the EDF of the best-determined point used, 1/sqrt(2 nu) in
-///   relative terms (the points are correlated, so pooling them would overstate the precision).
+///   which the plain rule (min_edf = 0) reads as slopes and minima. Uncertainties come from the EDF of
+///   the best-determined point used, 1/sqrt(2 nu) in relative terms (the points are correlated, so
+///   pooling them would overstate the precision).
 
 #include <Eigen/Core>
 #include <Eigen/QR>
@@ -275,6 +284,8 @@ inline NoiseCoefficients fit_noise(const AllanResult& r, const ConfidenceResult&
         ALLANINS_CHECK(!pts.empty(), "channel ", c, " has no usable point between tau = ", opt.tau_min, " and ",
                        opt.tau_max, " s");
         const auto n = static_cast<Eigen::Index>(pts.size());
+        const bool monotone = ci.alpha.rows() == M && ci.alpha.cols() == C;
+        int a_prev = 2;
         Eigen::MatrixXd A(n, kNoiseTerms);
         Eigen::VectorXd s2(n), nu(n);
         for (Eigen::Index i = 0; i < n; ++i) {
@@ -282,6 +293,11 @@ inline NoiseCoefficients fit_noise(const AllanResult& r, const ConfidenceResult&
             for (int j = 0; j < kNoiseTerms; ++j) A(i, j) = noise_basis(j, r.taus[k]);
             s2[i] = r.dev(k, c) * r.dev(k, c);
             nu[i] = ci.edf(k, c);
+            if (monotone) {
+                // the noise type may only get redder with tau (see the design note)
+                a_prev = std::min(a_prev, ci.alpha(k, c));
+                if (a_prev != ci.alpha(k, c)) nu[i] = edf(r.statistic, a_prev, r.m[static_cast<std::size_t>(k)], r.n_phase);
+            }
         }
         Eigen::VectorXd model, cvec, bw(n);
         Eigen::MatrixXd Aw(n, kNoiseTerms);
@@ -336,6 +352,7 @@ inline NoiseCoefficients fit_noise(const AllanResult& r, const ConfidenceResult&
                 // that no single few-EDF point at the end of the curve (a chi-squared variable with 1 or 2
                 // degrees of freedom is often 3 times its mean) makes a term "resolved"
                 Eigen::VectorXd min_z = Eigen::VectorXd::Constant(kNoiseTerms, std::numeric_limits<double>::infinity());
+                if (n == 1) min_z.setZero();  // one point cannot tell the terms apart
                 for (Eigen::Index k = 0; k < n && n > 1; ++k) {
                     Eigen::MatrixXd Ak(n - 1, kNoiseTerms);
                     Eigen::VectorXd bk(n - 1);
@@ -365,28 +382,45 @@ inline NoiseCoefficients fit_noise(const AllanResult& r, const ConfidenceResult&
                 break;
             }
         }
+        // bounds for eliminated terms: (1) from the fit where every term is free (the other unresolved
+        // terms could hide it as well), when the points determine five terms; (2) from the curve itself:
+        // the term alone cannot exceed the 95 % upper confidence limit of sigma^2 at any point
         const std::vector<bool> every(kNoiseTerms, true);
         const Eigen::MatrixXd full_cov = inflate(detail::ls_covariance(Aw, every));
         const Eigen::VectorXd full_c = detail::ls_solve(Aw, bw, every);
+        bool full_ok = n >= kNoiseTerms && full_c.allFinite() && full_cov.allFinite();
+        Eigen::VectorXd upper(n);
+        for (Eigen::Index i = 0; i < n; ++i) {
+            // 5 % chi-squared quantile: exact for few degrees of freedom, Wilson-Hilferty (relative error
+            // below 1e-3 there) beyond 50, where the exact series would cost milliseconds per channel
+            const double h = 2.0 / (9.0 * nu[i]);
+            const double q05 = nu[i] > 50.0 ? nu[i] * std::pow(1.0 - h - kUpperBoundZ * std::sqrt(h), 3)
+                                            : detail::chi2_quantile(0.05, nu[i]);
+            upper[i] = s2[i] * nu[i] / q05;
+        }
         for (int j = 0; j < kNoiseTerms; ++j) {
-            double cj = cvec[j], sd = std::sqrt(std::max(cov(j, j), 0.0));
-            if (!passive[static_cast<std::size_t>(j)]) {
-                // an eliminated term: its unconstrained estimate and spread in the fit where every term is
-                // free (the other unresolved terms could hide it as well), at the final weights
-                sd = std::sqrt(std::max(full_cov(j, j), 0.0));
-                cj = full_c[j];
-            }
-            out.squared(c, j) = std::max(cvec[j], 0.0);
-            out.squared_sd(c, j) = sd;
-            const bool res = passive[static_cast<std::size_t>(j)] && cvec[j] > 2.0 * sd && sd > 0.0;
+            double sd = std::sqrt(std::max(cov(j, j), 0.0));
+            if (!std::isfinite(sd)) sd = 0.0;
+            const bool res = passive[static_cast<std::size_t>(j)] && sd > 0.0 && cvec[j] > 2.0 * sd;
             out.resolved(c, j) = res;
+            out.squared(c, j) = res ? cvec[j] : 0.0;
             if (res) {
+                out.squared_sd(c, j) = sd;
                 out.value(c, j) = std::sqrt(cvec[j]);
                 out.sigma(c, j) = sd / (2.0 * out.value(c, j));
-            } else {
-                out.value(c, j) = std::sqrt(std::max(cj, 0.0) + kUpperBoundZ * sd);
-                out.sigma(c, j) = std::sqrt(sd);
+                continue;
             }
+            double bound2 = std::numeric_limits<double>::infinity();
+            for (Eigen::Index i = 0; i < n; ++i) bound2 = std::min(bound2, upper[i] / A(i, j));
+            double sd_full = std::numeric_limits<double>::quiet_NaN();
+            if (full_ok) {
+                sd_full = std::sqrt(std::max(full_cov(j, j), 0.0));
+                const double fb = std::max(full_c[j], 0.0) + kUpperBoundZ * sd_full;
+                if (std::isfinite(fb) && fb > 0.0) bound2 = std::min(bound2, fb);
+            }
+            out.value(c, j) = std::sqrt(bound2);
+            out.squared_sd(c, j) = std::isfinite(sd_full) && sd_full > 0.0 ? sd_full : bound2;
+            out.sigma(c, j) = std::sqrt(out.squared_sd(c, j));
         }
     }
     return out;

@@ -186,7 +186,9 @@ def _prepare(result: AllanResult):
         raise ValueError("the result carries no EDF: compute it with confidence= (the default) set")
     dev = np.asarray(result.dev, dtype=float).reshape(len(result.taus), -1)
     edf = np.asarray(result.edf, dtype=float).reshape(len(result.taus), -1)
-    return dev, edf
+    alpha = np.asarray(result.alpha if result.alpha is not None else np.zeros((0, 0)), dtype=np.int32)
+    alpha = alpha.reshape(len(result.taus), -1) if alpha.size else np.zeros((0, 0), dtype=np.int32)
+    return dev, edf, alpha
 
 
 def _finish(method, raw, sensors, scale) -> NoiseCoefficients:
@@ -228,10 +230,10 @@ def fit_noise(result: AllanResult, *, sensors: Union[str, Sequence[Optional[str]
         Another statistic than oadev / adev, a result without EDF, an unknown unit, a channel with no
         point in the tau range.
     """
-    dev, edf = _prepare(result)
+    dev, edf, alpha = _prepare(result)
     sens, scale = _sensors_and_scale(result, sensors, unit)
     raw = _core.fit_noise(result.statistic, result.m.tolist(), 1.0 / result.rate, int(result.n_phase), dev, edf,
-                          float(tau_min), float(tau_max))
+                          alpha, float(tau_min), float(tau_max))
     return _finish("fit", raw, sens, scale)
 
 
@@ -247,7 +249,7 @@ def read_slopes(result: AllanResult, *, sensors: Union[str, Sequence[Optional[st
     rule, which takes the scatter of the last points for slopes and minima). Other parameters as
     :func:`fit_noise`.
     """
-    dev, edf = _prepare(result)
+    dev, edf, _alpha = _prepare(result)
     sens, scale = _sensors_and_scale(result, sensors, unit)
     raw = _core.read_slopes(result.statistic, result.m.tolist(), 1.0 / result.rate, int(result.n_phase), dev, edf,
                             float(min_edf))

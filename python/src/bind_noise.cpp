@@ -93,18 +93,19 @@ void bind_noise(py::module_& m) {
     m.def(
         "fit_noise",
         [](const std::string& stat, const std::vector<std::int64_t>& mm, double tau0, std::int64_t n_phase,
-           const Eigen::Ref<const Eigen::MatrixXd>& dev, const Eigen::Ref<const Eigen::MatrixXd>& edf_, double tau_min,
-           double tau_max) {
+           const Eigen::Ref<const Eigen::MatrixXd>& dev, const Eigen::Ref<const Eigen::MatrixXd>& edf_,
+           const Eigen::Ref<const Eigen::MatrixXi>& alpha, double tau_min, double tau_max) {
             const AllanResult r = make_result(stat, mm, tau0, n_phase, dev);
             ConfidenceResult ci;
             ci.edf = edf_;
+            ci.alpha = alpha;
             NoiseFitOptions opt;
             opt.tau_min = tau_min;
             opt.tau_max = tau_max;
             return pack(fit_noise(r, ci, opt));
         },
         py::arg("statistic"), py::arg("m"), py::arg("tau0"), py::arg("n_phase"), py::arg("dev"), py::arg("edf"),
-        py::arg("tau_min"), py::arg("tau_max"),
+        py::arg("alpha"), py::arg("tau_min"), py::arg("tau_max"),
         "Low-level: -> (value, sigma, resolved, squared, squared_sd), each C x 5 (Q, N, B, K, R).");
     m.def(
         "read_slopes",
