@@ -23,8 +23,8 @@
 ///   are inflated per term: by kCorrelationInflation = 2 (variance) for Q and N, and by
 ///   kLongTauInflation = 3 for B, K and R, whose long-tau points share the slow fluctuations of one
 ///   record (a flicker record's low-frequency content moves them all together). These are the factors
-///   that bring the coverage of the 68 % intervals of N and B to 68 % (56-75 % per channel over 100
-///   seeds, tests/python/test_noise.py) on synthetic records of the MODEL.md sensors. On a denser grid
+///   that bring the coverage of the 68 % intervals of N and B to 68 % (58-77 % per channel over 100
+///   seeds, tests/python/test_noise.py and bench/README_fit.md) on synthetic records of the MODEL.md sensors. On a denser grid
 ///   than octave the points are more correlated still: fit an octave-grid result.
 /// - Model selection. Terms the data do not support are eliminated one at a time (backward
 ///   elimination: the fitted term with the smallest c_j / sd(c_j), if below 2, is held at zero and the
