@@ -26,6 +26,10 @@
 /// - Interval. dev * sqrt(edf / chi2_{(1+cl)/2}(edf)) to dev * sqrt(edf / chi2_{(1-cl)/2}(edf)), the
 ///   two-sided interval at confidence cl (SP 1065 eq. 44); cl = 0.683 is Stable32's default.
 ///   The chi-squared quantile is computed here (detail/chi2.hpp), so this header needs only Eigen.
+/// - Checked against Stable32 1.60's published Min/Max Sigma: with its noise types, every bound of
+///   PHASE.DAT, the GPS 1PPS, OCXO and pink-frequency sets agrees to its 5 printed digits (largest
+///   relative difference 5.6e-4); the identification here reproduces its alpha at every point of
+///   PHASE.DAT, GPS and pink-frequency (tests/cpp/test_confidence.cpp quotes the PHASE.DAT values).
 /// - Cost: O(Nx) per channel for the whole octave grid (the identification at m works on every m-th
 ///   phase point); the few B1 points cost one O(Nx) pass each.
 
