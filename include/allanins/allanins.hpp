@@ -4,6 +4,12 @@
 /// header, allanins/spectral.hpp, and target, allanins::spectral.
 
 #include "allanins/allan.hpp"
+#include "allanins/confidence.hpp"
+#include "allanins/error_model.hpp"
 #include "allanins/errors.hpp"
+#include "allanins/noise_fit.hpp"
+#include "allanins/rk4.hpp"
 #include "allanins/tau_grid.hpp"
+#include "allanins/trajectory.hpp"
+#include "allanins/units.hpp"
 #include "allanins/version.hpp"

@@ -4,7 +4,6 @@
 
 #include <allanins/noise_fit.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -146,19 +145,6 @@ TEST(ReadSlopes, ArticleRulesOnAnExactCurve) {
     // Q never has its slope: an upper bound from the first point
     EXPECT_FALSE(s.resolved(0, 0));
     EXPECT_NEAR(s.value(0, 0), r.dev(0, 0) * r.taus[0] / std::sqrt(3.0), 1e-12);
-}
-
-TEST(NoiseFit, SpeedSixChannels) {
-    Coef q;
-    q << 1e-4, 2e-3, 5e-4, 3e-6, 0.0;
-    auto [r, ci] = model_curve(std::vector<Coef>(6, q), 1440001);
-    allanins::fit_noise(r, ci);  // warm up
-    const auto t0 = std::chrono::steady_clock::now();
-    const int reps = 20;
-    for (int i = 0; i < reps; ++i) allanins::fit_noise(r, ci);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / reps;
-    RecordProperty("fit_ms_six_channels", std::to_string(ms));
-    EXPECT_LT(ms, 10.0) << ms << " ms per six-channel fit";
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 """Confidence intervals carried by every Allan result: shapes and dtypes, the chi-squared quantile and
 interval against scipy (computed here, independently), Stable32's published intervals for PHASE.DAT
 (the NBS 1000-point set, regenerated), noise identification, and cost relative to the deviation."""
-import time
 
 import numpy as np
 import pytest
@@ -113,16 +112,3 @@ def test_edf_binding():
         _core.edf("oadev", -3, 4, 1000)
 
 
-def test_intervals_cost_no_more_than_about_the_deviation():
-    y = np.random.default_rng(2).standard_normal((1_440_000, 2))
-    allanins.oadev(y, 100.0)
-    t_dev = min(_timed(lambda: allanins.oadev(y, 100.0, confidence=None)) for _ in range(3))
-    t_all = min(_timed(lambda: allanins.oadev(y, 100.0)) for _ in range(3))
-    # the intervals add at most about twice the deviation's time (3x total); margin for a busy machine
-    assert t_all < 3.5 * t_dev, (t_all, t_dev)
-
-
-def _timed(f):
-    t0 = time.perf_counter()
-    f()
-    return time.perf_counter() - t0

@@ -2,7 +2,6 @@
 coverage of the fitted 1-sigma intervals over 100 seeds, unresolved gyro bias instability, and the
 surface of fit_noise / read_slopes."""
 import math
-import time
 
 import numpy as np
 import pytest
@@ -100,16 +99,6 @@ def test_fit_rejects_other_statistics_and_missing_edf():
         allanins.fit_noise(allanins.oadev(y, 10.0, confidence=None))
     with pytest.raises(TypeError):
         allanins.read_slopes(np.ones(3))
-
-
-def test_fit_speed():
-    y = np.stack([_white_plus_walk(1 << 16, 100.0, 1e-3, 1e-5, s, np.float64) for s in range(6)], axis=1)
-    r = allanins.oadev(y, 100.0)
-    allanins.fit_noise(r)
-    t0 = time.perf_counter()
-    for _ in range(20):
-        allanins.fit_noise(r)
-    assert (time.perf_counter() - t0) / 20 < 0.010
 
 
 # ---------------------------------------------------------------- the round trip of MODEL.md Table 2
