@@ -2,11 +2,17 @@
 // Targets (issue 4): envelope <= 2 ms, covariance <= 50 ms, 1000 Monte Carlo runs <= 10 s on 2 cores.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "allanins/error_model.hpp"
 
 namespace {
 
 using namespace allanins;
+
+// The machine is shared: besides mean / median, report the fastest repetition (least disturbed).
+double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 template <typename T>
 void BM_PaperEnvelope(benchmark::State& state) {
@@ -19,8 +25,36 @@ void BM_PaperEnvelope(benchmark::State& state) {
     }
     state.counters["steps"] = double(opt.steps());
 }
-BENCHMARK_TEMPLATE(BM_PaperEnvelope, double)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_PaperEnvelope, float)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperEnvelope, double)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
+BENCHMARK_TEMPLATE(BM_PaperEnvelope, float)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
+
+// The same run into a reused result (no allocation, so no first-touch page faults of 4.3 MB per run).
+template <typename T>
+void BM_PaperEnvelopeReuse(benchmark::State& state) {
+    const PaperTrajectory<T> p;
+    const SensorErrors<T> s = paper_sensor_errors<T>();
+    PropagationOptions<T> opt;
+    Propagation<T> r;
+    for (auto _ : state) {
+        propagate_envelope_into(r, p, s, opt);
+        benchmark::DoNotOptimize(r.x.data());
+    }
+}
+BENCHMARK_TEMPLATE(BM_PaperEnvelopeReuse, double)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
+BENCHMARK_TEMPLATE(BM_PaperEnvelopeReuse, float)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
+
+template <typename T>
+void BM_PaperCovarianceReuse(benchmark::State& state) {
+    const PaperTrajectory<T> p;
+    const SensorErrors<T> s = paper_sensor_errors<T>();
+    PropagationOptions<T> opt;
+    Propagation<T> r;
+    for (auto _ : state) {
+        propagate_covariance_into(r, p, s, opt);
+        benchmark::DoNotOptimize(r.x.data());
+    }
+}
+BENCHMARK_TEMPLATE(BM_PaperCovarianceReuse, double)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
 
 template <typename T>
 void BM_PaperCovariance(benchmark::State& state) {
@@ -32,8 +66,8 @@ void BM_PaperCovariance(benchmark::State& state) {
         benchmark::DoNotOptimize(r.x.data());
     }
 }
-BENCHMARK_TEMPLATE(BM_PaperCovariance, double)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_PaperCovariance, float)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperCovariance, double)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
+BENCHMARK_TEMPLATE(BM_PaperCovariance, float)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
 
 void BM_PaperBudgetEnvelope(benchmark::State& state) {
     const PaperTrajectoryd p;
@@ -45,7 +79,7 @@ void BM_PaperBudgetEnvelope(benchmark::State& state) {
         benchmark::DoNotOptimize(b.total.data());
     }
 }
-BENCHMARK(BM_PaperBudgetEnvelope)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperBudgetEnvelope)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
 
 // Envelope over a time-varying trajectory (trajectory sampled at every RK4 stage), by duration.
 void BM_TurnEnvelope(benchmark::State& state) {
@@ -60,7 +94,7 @@ void BM_TurnEnvelope(benchmark::State& state) {
     }
     state.SetItemsProcessed(state.iterations() * std::int64_t(opt.steps()));
 }
-BENCHMARK(BM_TurnEnvelope)->Arg(60)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TurnEnvelope)->Arg(60)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
 
 // 1000 Monte Carlo runs of the paper scenario (OpenMP over runs when enabled).
 void BM_PaperMonteCarlo(benchmark::State& state) {

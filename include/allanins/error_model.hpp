@@ -571,13 +571,35 @@ struct ins_state {
     Eigen::Matrix<Scalar, 3, Cols> V, S, A;
 };
 template <typename Scalar, int Cols>
-inline ins_state<Scalar, Cols> operator+(const ins_state<Scalar, Cols>& a, const ins_state<Scalar, Cols>& b) {
+ALLANINS_RK4_INLINE ins_state<Scalar, Cols> operator+(const ins_state<Scalar, Cols>& a, const ins_state<Scalar, Cols>& b) {
     return {a.V + b.V, a.S + b.S, a.A + b.A};
 }
 template <typename Scalar, int Cols>
-inline ins_state<Scalar, Cols> operator*(Scalar k, const ins_state<Scalar, Cols>& a) {
+ALLANINS_RK4_INLINE ins_state<Scalar, Cols> operator*(Scalar k, const ins_state<Scalar, Cols>& a) {
     return {k * a.V, k * a.S, k * a.A};
 }
+
+/// The nine states as a flat array, with element-wise operators written out: the hot loop of the
+/// time-invariant envelope then needs no Eigen assignment kernel to be inlined (in a large translation
+/// unit the compiler stops inlining those, which costs about 3x).
+template <typename Scalar, int N>
+struct ins_flat {
+    Scalar v[N];
+};
+template <typename Scalar, int N>
+ALLANINS_RK4_INLINE ins_flat<Scalar, N> operator+(const ins_flat<Scalar, N>& a, const ins_flat<Scalar, N>& b) {
+    ins_flat<Scalar, N> r;
+    for (int i = 0; i < N; ++i) r.v[i] = a.v[i] + b.v[i];
+    return r;
+}
+template <typename Scalar, int N>
+ALLANINS_RK4_INLINE ins_flat<Scalar, N> operator*(Scalar k, const ins_flat<Scalar, N>& a) {
+    ins_flat<Scalar, N> r;
+    for (int i = 0; i < N; ++i) r.v[i] = k * a.v[i];
+    return r;
+}
+template <typename Scalar>
+using ins_flat9 = ins_flat<Scalar, 9>;
 
 /// Envelope run of one term set on the grid t_k = k dt, k = 0..n; observer(k, t_k, x_k) (Vector9) with
 /// quantization offsets added. Same scheme as ins_envelope_batch.
@@ -587,16 +609,22 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
     using V3 = ins_vec3<Scalar>;
     using St = ins_state<Scalar>;
     // Time-invariant inputs: the forcing is a polynomial in u (coefficients rotated and doubled once),
-    // evaluated inline by Horner at every stage; cheaper than caching it.
+    // evaluated inline by Horner at every stage (cheaper than caching it); flat scalar state.
     struct RhsConst {
-        V3 f_g, e0a, e0g, Ra, Ka, Na, Rg, Kg, Ng;
+        Scalar f[3], e0a[3], e0g[3], Ra[3], Ka[3], Na[3], Rg[3], Kg[3], Ng[3];
         ins_mat3<Scalar> C;
-        EIGEN_STRONG_INLINE St operator()(Scalar u, const St& x) const {
+        ALLANINS_RK4_INLINE ins_flat9<Scalar> operator()(Scalar u, const ins_flat9<Scalar>& x) const {
             const Scalar two_u = Scalar(2) * u;
-            return {two_u * x.A.cross(f_g) - (Na + u * (e0a + u * (Ka + u * Ra))), two_u * x.V,
-                    Ng + u * (e0g + u * (Kg + u * Rg))};
+            const Scalar* A = x.v + 6;
+            const Scalar cr[3] = {A[1] * f[2] - A[2] * f[1], A[2] * f[0] - A[0] * f[2], A[0] * f[1] - A[1] * f[0]};
+            ins_flat9<Scalar> d;
+            for (int i = 0; i < 3; ++i) {
+                d.v[i] = two_u * cr[i] - (Na[i] + u * (e0a[i] + u * (Ka[i] + u * Ra[i])));
+                d.v[3 + i] = two_u * x.v[i];
+                d.v[6 + i] = Ng[i] + u * (e0g[i] + u * (Kg[i] + u * Rg[i]));
+            }
+            return d;
         }
-        const ins_mat3<Scalar>& C_at(Scalar) const { return C; }
     };
     // Time-varying inputs: sample the trajectory once per distinct stage time (stages 2 and 3 share one,
     // stage 1 is the previous stage 4).
@@ -621,7 +649,7 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
             qV.noalias() = -(C * (two_u * ea + T->n_a));
             qA.noalias() = C * (two_u * eg + T->n_g);
         }
-        St operator()(Scalar u, const St& x) {
+        ALLANINS_RK4_INLINE St operator()(Scalar u, const St& x) {
             forcing(u);
             const Scalar two_u = Scalar(2) * u;
             return {two_u * x.A.cross(f_g) + qV, two_u * x.V, qA};
@@ -632,8 +660,14 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
         }
     };
     const bool has_q = !T.Q_a.isZero(Scalar(0)) || !T.Q_g.isZero(Scalar(0));
-    auto loop = [&](auto& rhs) {
-        St x{V3::Zero(), V3::Zero(), V3::Zero()};
+    // state access: Eigen 3-vector state or flat array
+    auto get = [](const auto& x, int block) -> V3 {
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, St>)
+            return block == 0 ? x.V : (block == 1 ? x.S : x.A);
+        else
+            return V3(x.v[3 * block], x.v[3 * block + 1], x.v[3 * block + 2]);
+    };
+    auto loop = [&](auto& rhs, auto x, auto&& C_at) {
         Vector9<Scalar> y = Vector9<Scalar>::Zero();
         observer(std::size_t(0), Scalar(0), static_cast<const Vector9<Scalar>&>(y));
         const Scalar du_max = ins_max_du(dt);
@@ -655,35 +689,39 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
                 u = u + span;
             }
             if (has_q) {
-                const ins_mat3<Scalar>& C = rhs.C_at(u);
-                y << x.V - C * T.Q_a, x.S, x.A + C * T.Q_g;
+                const ins_mat3<Scalar> C = C_at(u);
+                y << get(x, 0) - C * T.Q_a, get(x, 1), get(x, 2) + C * T.Q_g;
             } else {
-                y << x.V, x.S, x.A;
+                y << get(x, 0), get(x, 1), get(x, 2);
             }
             observer(k + 1, static_cast<Scalar>(k + 1) * dt, static_cast<const Vector9<Scalar>&>(y));
         }
     };
     if (traj.inputs_constant()) {
         const TrajectorySample<Scalar> s = traj.sample(t_start);
-        RhsConst rhs;
-        rhs.C = s.C_gb;
-        const ins_mat3<Scalar>& C = rhs.C;
-        rhs.f_g = C * s.f_b;
+        const ins_mat3<Scalar> C = s.C_gb;
         V3 e0a = T.A_a * (T.kinematic ? traj.kinematic_acceleration_b(s) : s.f_b) + T.c_a;
         V3 e0g = T.c_g;
         if (T.gyro_matrix) e0g += T.A_g * s.omega_b;
-        rhs.e0a = Scalar(2) * (C * e0a);
-        rhs.e0g = Scalar(2) * (C * e0g);
-        rhs.Ra = Scalar(2) * (C * T.R_a);
-        rhs.Ka = Scalar(2) * (C * T.K_a);
-        rhs.Na = C * T.n_a;
-        rhs.Rg = Scalar(2) * (C * T.R_g);
-        rhs.Kg = Scalar(2) * (C * T.K_g);
-        rhs.Ng = C * T.n_g;
-        loop(rhs);
+        RhsConst rhs;
+        rhs.C = C;
+        auto put = [](Scalar* dst, const V3& v) {
+            for (int i = 0; i < 3; ++i) dst[i] = v(i);
+        };
+        put(rhs.f, C * s.f_b);
+        put(rhs.e0a, Scalar(2) * (C * e0a));
+        put(rhs.e0g, Scalar(2) * (C * e0g));
+        put(rhs.Ra, Scalar(2) * (C * T.R_a));
+        put(rhs.Ka, Scalar(2) * (C * T.K_a));
+        put(rhs.Na, C * T.n_a);
+        put(rhs.Rg, Scalar(2) * (C * T.R_g));
+        put(rhs.Kg, Scalar(2) * (C * T.K_g));
+        put(rhs.Ng, C * T.n_g);
+        ins_flat9<Scalar> x0{};
+        loop(rhs, x0, [&](Scalar) { return C; });
     } else {
         RhsSampled rhs{&traj, &T, t_start};
-        loop(rhs);
+        loop(rhs, St{V3::Zero(), V3::Zero(), V3::Zero()}, [&](Scalar u) { return rhs.C_at(u); });
     }
 }
 
@@ -693,18 +731,28 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
 template <int Cols, typename Scalar, typename Observer>
 void ins_envelope_const_multi(const Trajectory<Scalar>& traj, const std::vector<ins_terms<Scalar>>& terms,
                               Scalar t_start, Scalar dt, std::size_t n_steps, Observer&& observer) {
-    using B = Eigen::Matrix<Scalar, 3, Cols>;
-    using St = ins_state<Scalar, Cols>;
+    // flat state: column j holds (dV, dS, dalpha) at 9 j .. 9 j + 8, i.e. a column-major 9 x Cols matrix
+    using St = ins_flat<Scalar, 9 * Cols>;
+    using Co = ins_flat<Scalar, 3 * Cols>;
     struct Rhs {
-        ins_mat3<Scalar> fx;
-        B e0a, e0g, Ra, Ka, Na, Rg, Kg, Ng;
-        EIGEN_STRONG_INLINE St operator()(Scalar u, const St& x) const {
+        Scalar f[3];
+        Co e0a, e0g, Ra, Rg;  // random constants and trends only: no random-walk terms
+        ALLANINS_RK4_INLINE St operator()(Scalar u, const St& x) const {
             const Scalar two_u = Scalar(2) * u;
             St d;
-            d.V.noalias() = (-two_u) * (fx * x.A);
-            d.V -= Na + u * (e0a + u * (Ka + u * Ra));
-            d.S = two_u * x.V;
-            d.A = Ng + u * (e0g + u * (Kg + u * Rg));
+            for (int j = 0; j < Cols; ++j) {
+                const Scalar* X = x.v + 9 * j;
+                Scalar* D = d.v + 9 * j;
+                const Scalar* A = X + 6;
+                const Scalar cr[3] = {A[1] * f[2] - A[2] * f[1], A[2] * f[0] - A[0] * f[2], A[0] * f[1] - A[1] * f[0]};
+                for (int i = 0; i < 3; ++i) {
+                    const int c = 3 * j + i;
+                    const Scalar uu = u * u;
+                    D[i] = two_u * cr[i] - u * (e0a.v[c] + uu * Ra.v[c]);
+                    D[3 + i] = two_u * X[i];
+                    D[6 + i] = u * (e0g.v[c] + uu * Rg.v[c]);
+                }
+            }
             return d;
         }
     };
@@ -713,25 +761,25 @@ void ins_envelope_const_multi(const Trajectory<Scalar>& traj, const std::vector<
     const ins_mat3<Scalar> C = s.C_gb;
     const ins_vec3<Scalar> f = C * s.f_b;
     Rhs rhs;
-    rhs.fx << Scalar(0), -f(2), f(1), f(2), Scalar(0), -f(0), -f(1), f(0), Scalar(0);
+    for (int i = 0; i < 3; ++i) rhs.f[i] = f(i);
     const ins_vec3<Scalar> ua_kin = traj.kinematic_acceleration_b(s);
+    auto put = [](Co& dst, int j, const ins_vec3<Scalar>& v) {
+        for (int i = 0; i < 3; ++i) dst.v[3 * j + i] = v(i);
+    };
     for (int j = 0; j < Cols; ++j) {
         const ins_terms<Scalar>& T = terms[static_cast<std::size_t>(j)];
         ins_vec3<Scalar> e0a = T.A_a * (T.kinematic ? ua_kin : s.f_b) + T.c_a;
         ins_vec3<Scalar> e0g = T.c_g;
         if (T.gyro_matrix) e0g += T.A_g * s.omega_b;
-        rhs.e0a.col(j) = Scalar(2) * (C * e0a);
-        rhs.e0g.col(j) = Scalar(2) * (C * e0g);
-        rhs.Ra.col(j) = Scalar(2) * (C * T.R_a);
-        rhs.Ka.col(j) = Scalar(2) * (C * T.K_a);
-        rhs.Na.col(j) = C * T.n_a;
-        rhs.Rg.col(j) = Scalar(2) * (C * T.R_g);
-        rhs.Kg.col(j) = Scalar(2) * (C * T.K_g);
-        rhs.Ng.col(j) = C * T.n_g;
+        put(rhs.e0a, j, Scalar(2) * (C * e0a));
+        put(rhs.e0g, j, Scalar(2) * (C * e0g));
+        ALLANINS_ASSERT(T.K_a.isZero() && T.K_g.isZero() && T.n_a.isZero() && T.n_g.isZero());
+        put(rhs.Ra, j, Scalar(2) * (C * T.R_a));
+        put(rhs.Rg, j, Scalar(2) * (C * T.R_g));
     }
-    St x{B::Zero(), B::Zero(), B::Zero()};
-    Eigen::Matrix<Scalar, 9, Cols> X = Eigen::Matrix<Scalar, 9, Cols>::Zero();
-    observer(std::size_t(0), Scalar(0), static_cast<const Eigen::Matrix<Scalar, 9, Cols>&>(X));
+    St x{};
+    using Out = Eigen::Matrix<Scalar, 9, Cols>;
+    observer(std::size_t(0), Scalar(0), static_cast<const Out&>(Out(Eigen::Map<const Out>(x.v))));
     const Scalar du_max = ins_max_du(dt);
     Scalar u = Scalar(0);
     for (std::size_t k = 0; k < n_steps; ++k) {
@@ -745,8 +793,8 @@ void ins_envelope_const_multi(const Trajectory<Scalar>& traj, const std::vector<
             x = rk4_step(rhs, u, x, h);
             u = u + h;
         }
-        X << x.V, x.S, x.A;
-        observer(k + 1, static_cast<Scalar>(k + 1) * dt, static_cast<const Eigen::Matrix<Scalar, 9, Cols>&>(X));
+        const Out X = Eigen::Map<const Out>(x.v);
+        observer(k + 1, static_cast<Scalar>(k + 1) * dt, X);
     }
 }
 
@@ -774,14 +822,13 @@ struct ins_stride {
     }
 };
 
+/// Sizes p for a run (keeps its storage when the size is unchanged: no new allocation).
 template <typename Scalar>
-Propagation<Scalar> ins_allocate(PropagationMode mode, std::size_t n_steps, std::size_t stride) {
-    Propagation<Scalar> p;
+void ins_prepare(Propagation<Scalar>& p, PropagationMode mode, std::size_t n_steps, std::size_t stride) {
     p.mode = mode;
     const Eigen::Index rows = ins_stride::rows(n_steps, stride);
     p.t.resize(rows);
     p.x.resize(rows, 9);
-    return p;
 }
 
 template <typename Scalar>
@@ -798,10 +845,10 @@ void ins_check_inputs(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>
 
 /// Runs the envelope for the given terms and records it.
 template <typename Scalar>
-Propagation<Scalar> ins_envelope_record(const Trajectory<Scalar>& traj, const ins_terms<Scalar>& T,
-                                        const PropagationOptions<Scalar>& opt) {
+void ins_envelope_record(const Trajectory<Scalar>& traj, const ins_terms<Scalar>& T,
+                         const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p) {
     const std::size_t n = opt.steps();
-    Propagation<Scalar> p = ins_allocate<Scalar>(PropagationMode::envelope, n, opt.output_stride);
+    ins_prepare(p, PropagationMode::envelope, n, opt.output_stride);
     Eigen::Index row = 0;
     ins_stride wants{opt.output_stride, n};
     ins_envelope_kernel(traj, T, traj.t_begin(), opt.dt, n, [&](std::size_t k, Scalar t, const Vector9<Scalar>& x) {
@@ -814,7 +861,6 @@ Propagation<Scalar> ins_envelope_record(const Trajectory<Scalar>& traj, const in
     ALLANINS_ASSERT(row == p.t.size());
     const Vector9<Scalar> last = p.x.row(p.x.rows() - 1).transpose();
     p.P_end = last * last.transpose();
-    return p;
 }
 
 /// Lyapunov propagation of the white-noise and random-walk part, state dimension N = 9 (no RRW) or 15
@@ -881,62 +927,97 @@ struct ins_cov_blocks {
     ins_mat3<Scalar> VV, VS, VA, SS, SA, AA;
 };
 template <typename Scalar>
-inline ins_cov_blocks<Scalar> operator+(const ins_cov_blocks<Scalar>& a, const ins_cov_blocks<Scalar>& b) {
+ALLANINS_RK4_INLINE ins_cov_blocks<Scalar> operator+(const ins_cov_blocks<Scalar>& a, const ins_cov_blocks<Scalar>& b) {
     return {a.VV + b.VV, a.VS + b.VS, a.VA + b.VA, a.SS + b.SS, a.SA + b.SA, a.AA + b.AA};
 }
 template <typename Scalar>
-inline ins_cov_blocks<Scalar> operator*(Scalar k, const ins_cov_blocks<Scalar>& a) {
+ALLANINS_RK4_INLINE ins_cov_blocks<Scalar> operator*(Scalar k, const ins_cov_blocks<Scalar>& a) {
     return {k * a.VV, k * a.VS, k * a.VA, k * a.SS, k * a.SA, k * a.AA};
 }
 
 /// White-noise (VRW, ARW) covariance by blocks; observer(k, t_k, P_k) with P_k the blocks (ins_cov_blocks).
+/// The blocks are stepped as one flat array of 54 scalars (6 row-major 3x3 blocks) with the 3x3 products
+/// written out, for the reason given at ins_flat.
 template <typename Scalar, typename Observer>
 void ins_lyapunov_blocks_kernel(const Trajectory<Scalar>& traj, const ins_vec3<Scalar>& vrw2,
                                 const ins_vec3<Scalar>& arw2, Scalar t_start, Scalar dt, std::size_t n_steps,
                                 Observer&& observer) {
     using M3 = ins_mat3<Scalar>;
-    using B = ins_cov_blocks<Scalar>;
+    using F = ins_flat<Scalar, 54>;
+    enum { VV = 0, VS = 9, VA = 18, SS = 27, SA = 36, AA = 45 };
+    // c = a b (transpose_b: c = a b^T), 3x3 row-major
+    struct Ops {
+        static ALLANINS_RK4_INLINE void mm(const Scalar* a, const Scalar* b, Scalar* c, bool transpose_b) {
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) {
+                    Scalar acc = Scalar(0);
+                    for (int k = 0; k < 3; ++k) acc += a[3 * i + k] * (transpose_b ? b[3 * j + k] : b[3 * k + j]);
+                    c[3 * i + j] = acc;
+                }
+        }
+    };
     struct Rhs {
         const Trajectory<Scalar>* traj;
         Scalar t_start;
         bool constant;
         ins_vec3<Scalar> vrw2, arw2;
-        M3 fx = M3::Zero(), QV = M3::Zero(), QA = M3::Zero();
+        Scalar fx[9], QV[9], QA[9];
         Scalar cached_t = std::numeric_limits<Scalar>::quiet_NaN();
         void update(Scalar t) {
             const TrajectorySample<Scalar> s = traj->sample(t_start + t);
             const ins_vec3<Scalar> f = s.C_gb * s.f_b;
-            fx << Scalar(0), -f(2), f(1), f(2), Scalar(0), -f(0), -f(1), f(0), Scalar(0);
-            QV.noalias() = s.C_gb * vrw2.asDiagonal() * s.C_gb.transpose();
-            QA.noalias() = s.C_gb * arw2.asDiagonal() * s.C_gb.transpose();
+            const Scalar fxv[9] = {Scalar(0), -f(2), f(1), f(2), Scalar(0), -f(0), -f(1), f(0), Scalar(0)};
+            const M3 qv = s.C_gb * vrw2.asDiagonal() * s.C_gb.transpose();
+            const M3 qa = s.C_gb * arw2.asDiagonal() * s.C_gb.transpose();
+            for (int i = 0; i < 9; ++i) {
+                fx[i] = fxv[i];
+                QV[i] = qv(i / 3, i % 3);
+                QA[i] = qa(i / 3, i % 3);
+            }
         }
-        B operator()(Scalar t, const B& P) {
+        ALLANINS_RK4_INLINE F operator()(Scalar t, const F& P) {
             if (!constant && !(t == cached_t)) {
                 update(t);
                 cached_t = t;
             }
-            B d;
-            d.AA = QA;
-            d.VA.noalias() = -fx * P.AA;
-            d.SA = P.VA;
-            const M3 fVA = fx * P.VA.transpose();
-            d.VV = -(fVA + fVA.transpose()) + QV;
-            d.VS.noalias() = -fx * P.SA.transpose();
-            d.VS += P.VV;
-            d.SS = P.VS + P.VS.transpose();
+            F d;
+            Scalar fVA[9];
+            Ops::mm(fx, P.v + VA, fVA, true);        // [f x] VA^T
+            Ops::mm(fx, P.v + AA, d.v + VA, false);  // [f x] AA
+            Ops::mm(fx, P.v + SA, d.v + VS, true);   // [f x] SA^T
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) {
+                    const int ij = 3 * i + j, ji = 3 * j + i;
+                    d.v[AA + ij] = QA[ij];
+                    d.v[VA + ij] = -d.v[VA + ij];
+                    d.v[SA + ij] = P.v[VA + ij];
+                    d.v[VV + ij] = QV[ij] - fVA[ij] - fVA[ji];
+                    d.v[VS + ij] = P.v[VV + ij] - d.v[VS + ij];
+                    d.v[SS + ij] = P.v[VS + ij] + P.v[VS + ji];
+                }
             return d;
         }
     };
-    Rhs rhs{&traj, t_start, traj.inputs_constant(), vrw2, arw2};
+    Rhs rhs{&traj, t_start, traj.inputs_constant(), vrw2, arw2, {}, {}, {}};
     if (rhs.constant) rhs.update(Scalar(0));
-    B P{M3::Zero(), M3::Zero(), M3::Zero(), M3::Zero(), M3::Zero(), M3::Zero()};
-    observer(std::size_t(0), Scalar(0), static_cast<const B&>(P));
+    auto blocks = [](const F& f) {
+        ins_cov_blocks<Scalar> b;
+        b.VV = Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(f.v + VV);
+        b.VS = Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(f.v + VS);
+        b.VA = Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(f.v + VA);
+        b.SS = Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(f.v + SS);
+        b.SA = Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(f.v + SA);
+        b.AA = Eigen::Map<const Eigen::Matrix<Scalar, 3, 3, Eigen::RowMajor>>(f.v + AA);
+        return b;
+    };
+    F P{};
+    observer(std::size_t(0), Scalar(0), blocks(P));
     Scalar t = Scalar(0);
     for (std::size_t k = 0; k < n_steps; ++k) {
         const Scalar h = static_cast<Scalar>(k + 1) * dt - t;
         P = rk4_step(rhs, t, P, h);
         t = t + h;
-        observer(k + 1, t, static_cast<const B&>(P));
+        observer(k + 1, t, blocks(P));
     }
 }
 
@@ -974,12 +1055,12 @@ std::vector<SensorErrors<Scalar>> ins_random_constant_components(const SensorErr
 /// Covariance run: variance of the white / random-walk part (Lyapunov) plus the random constants plus
 /// quantization. Only the sources present in `s` contribute.
 template <typename Scalar>
-Propagation<Scalar> ins_covariance_record(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& s,
-                                          const PropagationOptions<Scalar>& opt) {
+void ins_covariance_record(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& s,
+                           const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p) {
     const std::size_t n = opt.steps();
     const std::size_t stride = opt.output_stride;
     const Scalar t_start = traj.t_begin();
-    Propagation<Scalar> p = ins_allocate<Scalar>(PropagationMode::covariance, n, stride);
+    ins_prepare(p, PropagationMode::covariance, n, stride);
     StateHistory<Scalar>& var = p.x;  // variances first, square-rooted at the end
     var.setZero();
     Matrix9<Scalar> P_end = Matrix9<Scalar>::Zero();
@@ -1093,7 +1174,6 @@ Propagation<Scalar> ins_covariance_record(const Trajectory<Scalar>& traj, const 
     }
     var = var.cwiseMax(Scalar(0)).cwiseSqrt();
     p.P_end = P_end;
-    return p;
 }
 
 }  // namespace detail
@@ -1110,7 +1190,18 @@ template <typename Scalar>
 Propagation<Scalar> propagate_envelope(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& sensor,
                                        const PropagationOptions<Scalar>& opt = {}) {
     detail::ins_check_inputs(traj, sensor, opt);
-    return detail::ins_envelope_record(traj, detail::ins_make_terms(sensor, true), opt);
+    Propagation<Scalar> p;
+    detail::ins_envelope_record(traj, detail::ins_make_terms(sensor, true), opt, p);
+    return p;
+}
+
+/// @brief As propagate_envelope, writing into `out` and reusing its storage when the grid size is
+/// unchanged (no allocation in repeated runs, e.g. parameter sweeps).
+template <typename Scalar>
+void propagate_envelope_into(Propagation<Scalar>& out, const Trajectory<Scalar>& traj,
+                             const SensorErrors<Scalar>& sensor, const PropagationOptions<Scalar>& opt = {}) {
+    detail::ins_check_inputs(traj, sensor, opt);
+    detail::ins_envelope_record(traj, detail::ins_make_terms(sensor, true), opt, out);
 }
 
 /// @brief Covariance propagation (MODEL.md section 5): the 1-sigma of each state when VRW, ARW and the
@@ -1123,7 +1214,18 @@ template <typename Scalar>
 Propagation<Scalar> propagate_covariance(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& sensor,
                                          const PropagationOptions<Scalar>& opt = {}) {
     detail::ins_check_inputs(traj, sensor, opt);
-    return detail::ins_covariance_record(traj, sensor, opt);
+    Propagation<Scalar> p;
+    detail::ins_covariance_record(traj, sensor, opt, p);
+    return p;
+}
+
+/// @brief As propagate_covariance, writing into `out` and reusing its storage when the grid size is
+/// unchanged.
+template <typename Scalar>
+void propagate_covariance_into(Propagation<Scalar>& out, const Trajectory<Scalar>& traj,
+                               const SensorErrors<Scalar>& sensor, const PropagationOptions<Scalar>& opt = {}) {
+    detail::ins_check_inputs(traj, sensor, opt);
+    detail::ins_covariance_record(traj, sensor, opt, out);
 }
 
 /// @brief propagate_envelope or propagate_covariance by mode.

@@ -15,12 +15,23 @@
 
 #include "allanins/errors.hpp"
 
+/// Forces inlining of the RK4 step into its caller's loop: in a translation unit with many
+/// instantiations the compiler's inlining budget otherwise runs out and the step becomes a call with
+/// its state spilled to memory (about 3x slower on the error model).
+#if defined(__GNUC__) || defined(__clang__)
+#define ALLANINS_RK4_INLINE inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define ALLANINS_RK4_INLINE __forceinline
+#else
+#define ALLANINS_RK4_INLINE inline
+#endif
+
 namespace allanins {
 
 namespace detail {
 /// Evaluates an expression into a concrete State (Eigen expressions are lazy; scalars pass through).
 template <typename State, typename Expr>
-inline State rk4_eval(Expr&& e) {
+ALLANINS_RK4_INLINE State rk4_eval(Expr&& e) {
     return State(std::forward<Expr>(e));
 }
 }  // namespace detail
@@ -34,7 +45,7 @@ inline State rk4_eval(Expr&& e) {
 /// @param h   step (may be negative to integrate backwards).
 /// @return    the state at t + h, with a local error O(h^5).
 template <typename State, typename Scalar, typename Rhs>
-inline State rk4_step(Rhs&& rhs, Scalar t, const State& x, Scalar h) {
+ALLANINS_RK4_INLINE State rk4_step(Rhs&& rhs, Scalar t, const State& x, Scalar h) {
     static_assert(std::is_floating_point_v<Scalar>, "rk4_step: Scalar must be a floating-point type");
     const Scalar half = h / Scalar(2);
     const State k1 = detail::rk4_eval<State>(rhs(t, x));

@@ -426,6 +426,21 @@ TEST(ErrorModelOutput, StrideKeepsGridValuesAndTheLast) {
     EXPECT_EQ(full.dS().cols(), 3);
 }
 
+TEST(ErrorModelOutput, IntoReusesTheResultAndGivesTheSameValues) {
+    const auto s = paper_sensor_errors<double>();
+    const PaperTrajectoryd p;
+    Propagationd r;
+    propagate_envelope_into(r, p, s, grid<double>(10));
+    const double* data = r.x.data();
+    EXPECT_EQ((r.x - propagate_envelope(p, s, grid<double>(10)).x).cwiseAbs().maxCoeff(), 0.0);
+    propagate_envelope_into(r, p, s.only(ErrorSource::gyro_arw), grid<double>(10));
+    EXPECT_EQ(r.x.data(), data);  // same size: storage kept
+    EXPECT_EQ((r.x - propagate_envelope(p, s.only(ErrorSource::gyro_arw), grid<double>(10)).x).cwiseAbs().maxCoeff(), 0.0);
+    propagate_covariance_into(r, p, s, grid<double>(10));
+    EXPECT_EQ(r.mode, PropagationMode::covariance);
+    EXPECT_EQ((r.x - propagate_covariance(p, s, grid<double>(10)).x).cwiseAbs().maxCoeff(), 0.0);
+}
+
 TYPED_TEST(ErrorModelTest, BadInputThrows) {
     using T = TypeParam;
     const PaperTrajectory<T> p;

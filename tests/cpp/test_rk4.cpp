@@ -56,7 +56,9 @@ TYPED_TEST(Rk4Test, TimeDependentLinearOde) {
     const double e1 = std::abs(double(solve(rhs, T(1), t_end, h)) - exact);
     const double e2 = std::abs(double(solve(rhs, T(1), t_end, h / 2)) - exact);
     // float: at h/2 the error (1e-7) is at float rounding, so only its accuracy is checked
-    if constexpr (std::is_same_v<T, double>) EXPECT_NEAR(std::log2(e1 / e2), 4.0, order_tol<T>()) << e1 << " " << e2;
+    if constexpr (std::is_same_v<T, double>) {
+        EXPECT_NEAR(std::log2(e1 / e2), 4.0, order_tol<T>()) << e1 << " " << e2;
+    }
     const double tol = std::is_same_v<T, float> ? 1e-5 : 1e-6;
     EXPECT_LT(e2 / exact, tol);
 }
