@@ -45,13 +45,15 @@ def rss_bytes() -> int:
 def worker(tool: str, grid: str, n: int, repeats: int, out: str) -> None:
     y = np.random.default_rng(1).standard_normal(n)
     m = grid_m(grid, n)
-    if tool == "allanins":
+    if tool in ("allanins", "allanins+intervals"):
         import allanins
 
         taus_arg = "octave" if grid == "octave" else int(grid)
+        # allantools and allan-variance compute no confidence intervals: the like-for-like row skips them
+        level = 0.683 if tool == "allanins+intervals" else None
 
         def call():
-            r = allanins.oadev(y, rate=RATE, data_type="rate", taus=taus_arg)
+            r = allanins.oadev(y, rate=RATE, data_type="rate", taus=taus_arg, confidence=level)
             return r.taus, r.dev
     elif tool == "allantools":
         import allantools
@@ -97,16 +99,15 @@ def run(tool, grid, n, repeats):
 
 
 def largest_rel_diff(ours, theirs, n: int) -> float:
-    """Largest relative difference at the taus both computed. allan-variance's cumulative sum has no
-    leading zero, so it has one term fewer per tau; that is corrected for by recomputing ours with its
-    definition would hide nothing: we compare as published and say so in the table note."""
+    """Largest relative difference from allanins at the taus both computed. allan-variance's cumulative
+    sum has no leading zero, so it averages one term fewer per tau: its results differ by about 1/N."""
     import allanins
 
     y = np.random.default_rng(1).standard_normal(n)
     t = np.asarray(theirs["taus"])
     keep = np.isfinite(theirs["dev"]) & (t > 0)
     t, d = t[keep], np.asarray(theirs["dev"])[keep]
-    r = allanins.oadev(y, rate=RATE, data_type="rate", taus=t)
+    r = allanins.oadev(y, rate=RATE, data_type="rate", taus=t, confidence=None)
     lookup = dict(zip(np.round(r.taus * RATE).astype(np.int64), r.dev))
     ours_at = np.array([lookup[int(round(x * RATE))] for x in t])
     return float(np.max(np.abs(ours_at / d - 1.0)))
@@ -136,13 +137,13 @@ def main() -> int:
             line = f"{n:>10} {grid:>8} {'allanins':>15} {t_ours:>10.4f} {'1':>7} {ours['extra'] / ours['input']:>9.2f}x {'':>13}"
             print(line, flush=True)
             rows.append((n, grid, "allanins", t_ours, 1.0, ours["extra"] / ours["input"], None))
-            for tool in peers:
+            for tool in ["allanins+intervals"] + peers:
                 info, err = run(tool, grid, n, reps)
                 if info is None:
                     print(f"{n:>10} {grid:>8} {tool:>15} failed: {err}")
                     continue
                 t = float(np.median(info["times"]))
-                diff = largest_rel_diff(ours, info, n)
+                diff = largest_rel_diff(ours, info, n) if tool != "allanins+intervals" else float("nan")
                 print(f"{n:>10} {grid:>8} {tool:>15} {t:>10.4f} {t / t_ours:>7.1f} {info['extra'] / info['input']:>9.2f}x "
                       f"{diff:>13.2e}", flush=True)
                 rows.append((n, grid, tool, t, t / t_ours, info["extra"] / info["input"], diff))

@@ -287,7 +287,7 @@ AllanResult deviation(Statistic s, const Eigen::MatrixBase<Derived>& data, doubl
             continue;
         }
 #if defined(_OPENMP)
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (work >= detail::kParallelWork)
 #endif
         for (Eigen::Index k = 0; k < M; ++k) {
             const std::int64_t m = r.m[static_cast<std::size_t>(k)];

@@ -279,9 +279,7 @@ ConfidenceResult confidence(const AllanResult& r, const Eigen::MatrixBase<Derive
     const double rate = 1.0 / r.tau0;
     for (Eigen::Index c = 0; c < C; ++c) {
         detail::to_phase(data, c, type, rate, u);
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(dynamic, 1)
-#endif
+        // at most kAcfMaxPoints decimated points per tau: a small job, kept on one thread
         for (Eigen::Index k = 0; k < M; ++k) {
             const std::int64_t m = r.m[static_cast<std::size_t>(k)];
             // -100 marks "too short": resolved below from the previous tau

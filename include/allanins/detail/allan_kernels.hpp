@@ -18,6 +18,11 @@ namespace allanins::detail {
 
 using Index = Eigen::Index;
 
+/// Below this many element operations a statistic runs on one thread. Waking a second thread costs
+/// little on an idle machine but up to a scheduler time slice (several ms) on a busy one, more than a
+/// small job takes in all; above it, the job is long enough for the threads to pay off.
+constexpr double kParallelWork = 1e8;
+
 /// sum_{i<n} (u[i+2m] - 2u[i+m] + u[i])^2 with i stepping by @p stride; n terms.
 inline double sum_sq_diff2(const double* u, Index n, Index m, Index stride) {
     if (stride == 1) {
@@ -125,13 +130,15 @@ void overlapping_sums(const double* u, Index nx, const std::vector<std::int64_t>
     if (K == 0) return;
     auto terms = [&](Index k) { return nx - Order * static_cast<Index>(ms[static_cast<std::size_t>(k)]); };
     const Index blocks = (terms(0) + B - 1) / B;
+    double work = 0.0;
+    for (Index k = 0; k < K; ++k) work += static_cast<double>(terms(k));
     int threads = 1;
 #if defined(_OPENMP)
-    threads = std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(blocks)));
+    if (work >= kParallelWork) threads = std::max(1, std::min<int>(omp_get_max_threads(), static_cast<int>(blocks)));
 #endif
     std::vector<double> partial(static_cast<std::size_t>(threads) * static_cast<std::size_t>(K), 0.0);
 #if defined(_OPENMP)
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(threads) if (threads > 1)
 #endif
     {
         int t = 0;
