@@ -1,0 +1,453 @@
+# Generated from the compiled module by pybind11-stubgen (PyPI): regenerate after changing a binding,
+#   PYTHONPATH=<build>/pypkg pybind11-stubgen allanins._core -o <dir>
+"""
+Compiled core of allanins (use the allanins package, not this module).
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'N_from_psd', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'confidence', 'deviation', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'max_averaging_factor', 'monte_carlo', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'synthesize', 'welch_psd']
+class InvalidArgument(ValueError):
+    pass
+class ScaleFactorInput:
+    """
+    What the accelerometer scale-factor error multiplies.
+    
+    Members:
+    
+      specific_force : the whole sensed specific force f_b (default)
+    
+      kinematic_acceleration : the kinematic acceleration f_b + C_gb^T g_g (the paper scenario)
+    """
+    __members__: typing.ClassVar[dict[str, ScaleFactorInput]]
+    kinematic_acceleration: typing.ClassVar[ScaleFactorInput]
+    specific_force: typing.ClassVar[ScaleFactorInput]
+    @typing.overload
+    def __eq__(self, other: ScaleFactorInput) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: ScaleFactorInput) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Trajectory:
+    """
+    Trajectory sampled by the error model: C_gb(t), f_b(t) (m/s^2), omega_b(t) (rad/s).
+    """
+    def sample(self, t: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+        """
+        dict with C_gb (3x3), f_b (3,) in m/s^2 and omega_b (3,) in rad/s at time t (s).
+        """
+    @property
+    def gravity(self) -> float:
+        """
+        gravity magnitude g, m/s^2 (vector (0, -g, 0))
+        """
+    @property
+    def t_begin(self) -> float:
+        """
+        first time, s
+        """
+    @property
+    def t_end(self) -> float:
+        """
+        last time, s (inf for analytic trajectories)
+        """
+class PaperTrajectory(Trajectory):
+    """
+    The article's scenario (MODEL.md section 4): C_gb = I, omega_b = 0, f_b = (-0.5, 0.1 + g, 0) m/s^2.
+    """
+    acceleration_g: typing.ClassVar[numpy.ndarray]
+    @staticmethod
+    def velocity_g(t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        velocity at t (s), m/s
+        """
+    def __init__(self, g: typing.SupportsFloat | typing.SupportsIndex = 9.80665) -> None:
+        ...
+class LevelFlightTrajectory(Trajectory):
+    """
+    Straight and level flight: C_gb = R_y(yaw), f_b = (0, g, 0).
+    """
+    def __init__(self, speed: typing.SupportsFloat | typing.SupportsIndex, yaw: typing.SupportsFloat | typing.SupportsIndex = 0.0, g: typing.SupportsFloat | typing.SupportsIndex = 9.80665) -> None:
+        ...
+    @property
+    def speed(self) -> float:
+        """
+        m/s
+        """
+    @property
+    def velocity_g(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        m/s
+        """
+    @property
+    def yaw(self) -> float:
+        """
+        rad
+        """
+class CoordinatedTurnTrajectory(Trajectory):
+    """
+    Coordinated level turn at speed V (m/s) and turn rate (rad/s, + = left).
+    """
+    def __init__(self, speed: typing.SupportsFloat | typing.SupportsIndex, turn_rate: typing.SupportsFloat | typing.SupportsIndex, yaw0: typing.SupportsFloat | typing.SupportsIndex = 0.0, g: typing.SupportsFloat | typing.SupportsIndex = 9.80665) -> None:
+        ...
+    def velocity_g(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        m/s
+        """
+    @property
+    def bank(self) -> float:
+        """
+        bank angle, rad
+        """
+    @property
+    def speed(self) -> float:
+        """
+        m/s
+        """
+    @property
+    def turn_rate(self) -> float:
+        """
+        rad/s
+        """
+class SampledTrajectory(Trajectory):
+    """
+    Trajectory from samples: slerp for attitude, linear otherwise.
+    """
+    @staticmethod
+    def from_euler(t: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], yaw_pitch_roll: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], f_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], omega_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], g: typing.SupportsFloat | typing.SupportsIndex = 9.80665) -> SampledTrajectory:
+        ...
+    @staticmethod
+    def from_matrices(t: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], C_gb: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], f_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], omega_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], g: typing.SupportsFloat | typing.SupportsIndex = 9.80665) -> SampledTrajectory:
+        ...
+    @staticmethod
+    def from_quaternions(t: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], q_wxyz: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], f_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], omega_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], g: typing.SupportsFloat | typing.SupportsIndex = 9.80665) -> SampledTrajectory:
+        ...
+    def __len__(self) -> int:
+        ...
+class SensorErrors:
+    """
+    Sensor errors in SI units, body axes; every field is zero by default.
+    """
+    def __getstate__(self) -> tuple[list, int]:
+        ...
+    def __init__(self) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def copy(self) -> SensorErrors:
+        ...
+    def is_zero(self, source: str) -> bool:
+        ...
+    def only(self, source: str, factor: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> SensorErrors:
+        """
+        copy keeping only one source (scaled)
+        """
+    def scaled(self, source: str, factor: typing.SupportsFloat | typing.SupportsIndex) -> SensorErrors:
+        """
+        copy with one source multiplied by factor
+        """
+    def validate(self) -> None:
+        """
+        raise ValueError naming the first invalid field
+        """
+    @property
+    def accel_bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        constant bias, m/s^2
+        """
+    @accel_bias.setter
+    def accel_bias(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def accel_bias_instability(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        B, m/s^2
+        """
+    @accel_bias_instability.setter
+    def accel_bias_instability(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def accel_misalignment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        M_a, 3x3 off-diagonal, rad
+        """
+    @accel_misalignment.setter
+    def accel_misalignment(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
+        ...
+    @property
+    def accel_quantization(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Q, m/s
+        """
+    @accel_quantization.setter
+    def accel_quantization(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def accel_rrw(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        rate random walk K, m/s^2/sqrt(s)
+        """
+    @accel_rrw.setter
+    def accel_rrw(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def accel_scale_factor(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        dK, 3x3, dimensionless
+        """
+    @accel_scale_factor.setter
+    def accel_scale_factor(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
+        ...
+    @property
+    def accel_scale_factor_input(self) -> ScaleFactorInput:
+        """
+        what dK and M_a multiply (ScaleFactorInput)
+        """
+    @accel_scale_factor_input.setter
+    def accel_scale_factor_input(self, arg0: ScaleFactorInput) -> None:
+        ...
+    @property
+    def accel_trend(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        rate ramp R, m/s^3
+        """
+    @accel_trend.setter
+    def accel_trend(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def accel_vrw(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        velocity random walk, m/s/sqrt(s)
+        """
+    @accel_vrw.setter
+    def accel_vrw(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def gyro_arw(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        angle random walk, rad/sqrt(s)
+        """
+    @gyro_arw.setter
+    def gyro_arw(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def gyro_bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        constant drift, rad/s
+        """
+    @gyro_bias.setter
+    def gyro_bias(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def gyro_bias_instability(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        B, rad/s
+        """
+    @gyro_bias_instability.setter
+    def gyro_bias_instability(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def gyro_misalignment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        M_g, 3x3 off-diagonal, rad
+        """
+    @gyro_misalignment.setter
+    def gyro_misalignment(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
+        ...
+    @property
+    def gyro_quantization(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Q, rad
+        """
+    @gyro_quantization.setter
+    def gyro_quantization(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def gyro_rrw(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        rate random walk K, rad/s/sqrt(s)
+        """
+    @gyro_rrw.setter
+    def gyro_rrw(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def gyro_scale_factor(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        dC, 3x3, dimensionless
+        """
+    @gyro_scale_factor.setter
+    def gyro_scale_factor(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
+        ...
+    @property
+    def gyro_trend(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        rate ramp R, rad/s^2
+        """
+    @gyro_trend.setter
+    def gyro_trend(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+def B_from_psd(S: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    B = sqrt(pi f S).
+    """
+def K_from_psd(S: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    K = pi f sqrt(2 S).
+    """
+def N_from_psd(S: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    N = sqrt(S / 2).
+    """
+def chi2_quantile(p: typing.SupportsFloat | typing.SupportsIndex, nu: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    p-quantile of the chi-squared distribution with nu degrees of freedom.
+    """
+@typing.overload
+def confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+    """
+    confidence(statistic, data, rate, data_type, m, dev, cl) -> (edf, dev_lo, dev_hi, alpha)
+    
+    Low-level entry point; use the confidence= keyword of allanins.oadev() and friends.
+    """
+@typing.overload
+def confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+    """
+    confidence(statistic, data, rate, data_type, m, dev, cl) -> (edf, dev_lo, dev_hi, alpha)
+    
+    Low-level entry point; use the confidence= keyword of allanins.oadev() and friends.
+    """
+@typing.overload
+def deviation(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> tuple:
+    """
+    deviation(statistic, data, rate, data_type, grid, points, taus) -> (taus, m, dev, n, tau0, n_phase)
+    
+    Low-level entry point; use allanins.oadev() and friends. data is a C-ordered N x C array.
+    """
+@typing.overload
+def deviation(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> tuple:
+    """
+    deviation(statistic, data, rate, data_type, grid, points, taus) -> (taus, m, dev, n, tau0, n_phase)
+    
+    Low-level entry point; use allanins.oadev() and friends. data is a C-ordered N x C array.
+    """
+def edf(statistic: str, alpha: typing.SupportsInt | typing.SupportsIndex, m: typing.SupportsInt | typing.SupportsIndex, n_phase: typing.SupportsInt | typing.SupportsIndex) -> float:
+    """
+    Greenhall-Riley equivalent degrees of freedom for noise type alpha at averaging factor m.
+    """
+def engineering_unit(sensor: str, term: typing.SupportsInt | typing.SupportsIndex) -> tuple[str, str, float]:
+    """
+    (name, SI unit, SI value of one engineering unit) for a gyro or accel coefficient (0..4 = Q, N, B, K, R).
+    """
+def error_allowance(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, time: typing.SupportsFloat | typing.SupportsIndex, limit: typing.SupportsFloat | typing.SupportsIndex, weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> tuple[list[str], list[float], float, float]:
+    """
+    -> (sources, factors, current, common_factor). Low level: use allanins.allowance().
+    """
+def error_budget(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[list[str], list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]]:
+    """
+    -> (sources, contributions [len x (times, 9)], sum, rss, total). Low level: use Propagation.budget().
+    """
+def error_source_names() -> list[str]:
+    """
+    Names of the 16 sensor error sources, in budget order.
+    """
+def fit_noise(statistic: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], tau0: typing.SupportsFloat | typing.SupportsIndex, n_phase: typing.SupportsInt | typing.SupportsIndex, dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], edf: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], alpha: typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, n]", "flags.f_contiguous"], tau_min: typing.SupportsFloat | typing.SupportsIndex, tau_max: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+    """
+    Low-level: -> (value, sigma, resolved, squared, squared_sd), each C x 5 (Q, N, B, K, R).
+    """
+def max_averaging_factor(statistic: str, n_phase: typing.SupportsInt | typing.SupportsIndex) -> int:
+    """
+    Largest m with at least one term for n_phase phase points.
+    """
+def monte_carlo(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, runs: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]]:
+    """
+    -> (mean, sigma, final_states). Low level: use allanins.monte_carlo().
+    """
+def paper_sensor_errors() -> SensorErrors:
+    """
+    The article's sensor errors (MODEL.md sections 2, 4), SI.
+    """
+def power_law_noise(n: typing.SupportsInt | typing.SupportsIndex, alpha: typing.SupportsFloat | typing.SupportsIndex, channels: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    power_law_noise(n, alpha, channels, seed) -> ndarray (n, C)
+    
+    Low-level entry point; use allanins.power_law_noise().
+    """
+def propagate(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, stride: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 9]"]]:
+    """
+    -> (t (n,), x (n, 9), P_end (9, 9)). Low level: use allanins.propagate().
+    """
+def propagate_increments(trajectory: Trajectory, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, dtheta_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], dv_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]:
+    """
+    Response (n+1, 9) to per-tick angle (rad) and velocity (m/s) increment errors (n, 3), body axes.
+    """
+def psd_level_flicker(B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    One-sided PSD of flicker rate noise at f (Hz): B^2 / (pi f).
+    """
+def psd_level_quantization(Q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rate: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    One-sided PSD of quantization at f (Hz): 8 Q^2 rate sin^2(pi f / rate).
+    """
+def psd_level_rrw(K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    One-sided PSD of rate random walk at f (Hz): K^2 / (2 pi^2 f^2).
+    """
+def psd_level_white(N: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    One-sided PSD of white rate noise: 2 N^2, units^2/Hz.
+    """
+def read_slopes(statistic: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], tau0: typing.SupportsFloat | typing.SupportsIndex, n_phase: typing.SupportsInt | typing.SupportsIndex, dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], edf: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], min_edf: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+    """
+    Low-level: -> (value, sigma, resolved, squared, squared_sd), each C x 5 (Q, N, B, K, R).
+    """
+def synthesize(n: typing.SupportsInt | typing.SupportsIndex, rate: typing.SupportsFloat | typing.SupportsIndex, coeffs: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], seed: typing.SupportsInt | typing.SupportsIndex, data_type: str) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    synthesize(n, rate, coeffs, seed, data_type) -> ndarray (n, C)
+    
+    Low-level entry point; use allanins.synthesize(). coeffs is C x 5 (Q, N, B, K, R), SI.
+    """
+@typing.overload
+def welch_psd(data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, segment_length: typing.SupportsInt | typing.SupportsIndex, overlap: typing.SupportsFloat | typing.SupportsIndex, detrend: str) -> tuple:
+    """
+    welch_psd(data, rate, segment_length, overlap, detrend) -> (freq, psd, L, segments, resolution, enbw)
+    
+    Low-level entry point; use allanins.psd(). data is a C-ordered N x C array; segment_length 0 = auto.
+    """
+@typing.overload
+def welch_psd(data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, segment_length: typing.SupportsInt | typing.SupportsIndex, overlap: typing.SupportsFloat | typing.SupportsIndex, detrend: str) -> tuple:
+    """
+    welch_psd(data, rate, segment_length, overlap, detrend) -> (freq, psd, L, segments, resolution, enbw)
+    
+    Low-level entry point; use allanins.psd(). data is a C-ordered N x C array; segment_length 0 = auto.
+    """
+__version__: str = '0.1.0'
