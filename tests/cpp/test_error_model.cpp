@@ -17,11 +17,12 @@ class ErrorModelTest : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(ErrorModelTest, Scalars);
 
-// Relative tolerance for the closed forms: 1e-6 (the acceptance) in double; float is limited by
-// accumulated rounding over 60 000 steps.
+// Relative tolerance for the closed forms: 1e-6 (the acceptance) in double; float is limited by the
+// rounding accumulated over 60 000 steps (up to ~1e-3 without FMA contraction, e.g. at -O1 without
+// -march=native; ~1e-4 with it).
 template <typename T>
 double rel_tol() {
-    return std::is_same_v<T, float> ? 2e-4 : 1e-6;
+    return std::is_same_v<T, float> ? 2e-3 : 1e-6;
 }
 
 constexpr double g0 = standard_gravity;
@@ -175,6 +176,7 @@ TEST(ErrorModelConvergence, CoordinatedTurnFourthOrder) {
     EXPECT_NEAR(observed_order(turn, s, 100.0, 0.8, 3, 5, PropagationMode::covariance), 4.0, 0.3);
 }
 
+// float and double agree to the float rounding accumulated over 60 000 steps (see rel_tol)
 TEST(ErrorModelFloat, FloatAgreesWithDouble) {
     const auto e_d = propagate_envelope(PaperTrajectoryd{}, paper_sensor_errors<double>(), grid<double>(600));
     const auto e_f = propagate_envelope(PaperTrajectoryf{}, paper_sensor_errors<float>(), grid<float>(600));
@@ -183,9 +185,9 @@ TEST(ErrorModelFloat, FloatAgreesWithDouble) {
     for (double t : {100.0, 600.0})
         for (int c = 0; c < 9; ++c) {
             const double d = e_d.at(t)(c), f = double(e_f.at(float(t))(c));
-            EXPECT_NEAR(f, d, 1e-4 * std::abs(d) + 1e-12) << "envelope component " << c << " at " << t;
+            EXPECT_NEAR(f, d, 2e-3 * std::abs(d) + 1e-12) << "envelope component " << c << " at " << t;
             const double dc = c_d.at(t)(c), fc = double(c_f.at(float(t))(c));
-            EXPECT_NEAR(fc, dc, 1e-4 * std::abs(dc) + 1e-12) << "covariance component " << c << " at " << t;
+            EXPECT_NEAR(fc, dc, 2e-3 * std::abs(dc) + 1e-12) << "covariance component " << c << " at " << t;
         }
 }
 
