@@ -308,7 +308,10 @@ inline constexpr double arcmin = 3.14159265358979323846 / 180.0 / 60.0;
 
 /// @brief The article's sensor errors (MODEL.md sections 2 and 4), SI: Table 2 bias instabilities
 /// (as da, dw) and VRW / ARW, scale factors dK = dC = 0.001 on every axis acting on the kinematic
-/// acceleration; everything else zero.
+/// acceleration; everything else zero. With PaperTrajectory the envelope gives |dS| = (32.6, 32.4,
+/// 29.8) m at 100 s and (1091.9, 868.6, 644.0) m at 600 s, within 12 % of the article's Table 3
+/// ((31.11, 33.99, 26.65) and (1005.61, 878.86, 589.27) m), which no reading of the article reproduces
+/// exactly (MODEL.md section 4).
 template <typename Scalar>
 SensorErrors<Scalar> paper_sensor_errors() {
     using V = typename SensorErrors<Scalar>::Vector3;

@@ -332,6 +332,12 @@ def paper_scenario(g: float = 9.80665) -> PaperScenario:
     -------
     PaperScenario
         ``(trajectory, sensor)``.
+
+    Notes
+    -----
+    The envelope run gives |dS| = (32.6, 32.4, 29.8) m at 100 s and (1091.9, 868.6, 644.0) m at 600 s:
+    within 12 % of the article's Table 3 ((31.11, 33.99, 26.65) and (1005.61, 878.86, 589.27) m),
+    which no reading of the article's conventions reproduces exactly (MODEL.md section 4).
     """
     return PaperScenario(_core.PaperTrajectory(_check_real(g, "g")), SensorErrors._from_core(_core.paper_sensor_errors()))
 
