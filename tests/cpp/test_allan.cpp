@@ -10,28 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "nbs_data.hpp"
+
 namespace {
+
+using allanins_test::nbs1000;
+using allanins_test::nbs10_frequency;
 
 using allanins::DataType;
 using allanins::Statistic;
 using allanins::TauSpec;
 
-// The NBS 1000-point set: n0 = 1234567890, n_{i+1} = 16807 n_i mod 2147483647, y_i = n_i / 2147483647.
-Eigen::VectorXd nbs1000() {
-    Eigen::VectorXd y(1000);
-    std::uint64_t n = 1234567890ULL;
-    for (int i = 0; i < 1000; ++i) {
-        y[i] = static_cast<double>(n) / 2147483647.0;
-        n = (16807ULL * n) % 2147483647ULL;
-    }
-    return y;
-}
-
-Eigen::VectorXd nbs10_frequency() {
-    Eigen::VectorXd y(9);
-    y << 892, 809, 823, 798, 671, 644, 883, 903, 677;
-    return y;
-}
 
 Eigen::VectorXd cumulative_phase(const Eigen::VectorXd& y, double tau0) {
     Eigen::VectorXd x(y.size() + 1);

@@ -10,21 +10,16 @@
 #include <random>
 #include <vector>
 
+#include "nbs_data.hpp"
+
 namespace {
+
+using allanins_test::nbs1000;
 
 using allanins::DataType;
 using allanins::Statistic;
 using allanins::TauSpec;
 
-Eigen::VectorXd nbs1000() {
-    Eigen::VectorXd y(1000);
-    std::uint64_t n = 1234567890ULL;
-    for (int i = 0; i < 1000; ++i) {
-        y[i] = static_cast<double>(n) / 2147483647.0;
-        n = (16807ULL * n) % 2147483647ULL;
-    }
-    return y;
-}
 
 struct Quantile {
     double nu, p, x;
