@@ -20,8 +20,8 @@ using Index = Eigen::Index;
 
 /// Below this many element operations a statistic runs on one thread. Waking a second thread costs
 /// little on an idle machine but up to a scheduler time slice (several ms) on a busy one, more than a
-/// small job takes in all; above it, the job is long enough for the threads to pay off.
-constexpr double kParallelWork = 1e8;
+/// small job takes in all (2e7 operations: about 5 ms on one core); above it the threads pay off.
+constexpr double kParallelWork = 2e7;
 
 /// sum_{i<n} (u[i+2m] - 2u[i+m] + u[i])^2 with i stepping by @p stride; n terms.
 inline double sum_sq_diff2(const double* u, Index n, Index m, Index stride) {
@@ -124,7 +124,7 @@ template <int Order>
 void overlapping_sums(const double* u, Index nx, const std::vector<std::int64_t>& ms, double* sums) {
     static_assert(Order == 2 || Order == 3, "second or third differences");
     constexpr int G = 4;
-    constexpr Index B = 16384;
+    constexpr Index B = 4096;
     const auto K = static_cast<Index>(ms.size());
     std::fill(sums, sums + K, 0.0);
     if (K == 0) return;
