@@ -342,28 +342,34 @@ def paper_scenario(g: float = 9.80665) -> PaperScenario:
     return PaperScenario(_core.PaperTrajectory(_check_real(g, "g")), SensorErrors._from_core(_core.paper_sensor_errors()))
 
 
-class StateTable:
+class _NineStates:
+    """dV, dS, dalpha as views of the n x 9 state array ``x`` (one place for the state layout)."""
+
+    x: np.ndarray
+
+    @property
+    def dV(self) -> np.ndarray:
+        """Velocity error (n x 3), m/s (covariance mode: 1-sigma)."""
+        return self.x[:, 0:3]
+
+    @property
+    def dS(self) -> np.ndarray:
+        """Position error (n x 3), m."""
+        return self.x[:, 3:6]
+
+    @property
+    def dalpha(self) -> np.ndarray:
+        """Attitude error (n x 3), rad."""
+        return self.x[:, 6:9]
+
+
+class StateTable(_NineStates):
     """States at chosen times: ``t`` (n,), ``dV``, ``dS``, ``dalpha`` (n x 3, SI), ``x`` (n x 9)."""
 
     def __init__(self, t: np.ndarray, x: np.ndarray, mode: str) -> None:
         self.t = t
         self.x = x
         self.mode = mode
-
-    @property
-    def dV(self) -> np.ndarray:
-        """Velocity error, m/s (covariance mode: 1-sigma)."""
-        return self.x[:, 0:3]
-
-    @property
-    def dS(self) -> np.ndarray:
-        """Position error, m."""
-        return self.x[:, 3:6]
-
-    @property
-    def dalpha(self) -> np.ndarray:
-        """Attitude error, rad."""
-        return self.x[:, 6:9]
 
     def __len__(self) -> int:
         return len(self.t)
@@ -383,7 +389,7 @@ def _times_array(times, name: str = "times") -> np.ndarray:
     return a
 
 
-class Propagation:
+class Propagation(_NineStates):
     """Result of :func:`propagate`.
 
     Attributes
@@ -408,21 +414,6 @@ class Propagation:
         self.t = np.asarray(t)
         self.x = np.asarray(x)
         self.P_end = np.asarray(P_end)
-
-    @property
-    def dV(self) -> np.ndarray:
-        """Velocity error history (n x 3), m/s."""
-        return self.x[:, 0:3]
-
-    @property
-    def dS(self) -> np.ndarray:
-        """Position error history (n x 3), m."""
-        return self.x[:, 3:6]
-
-    @property
-    def dalpha(self) -> np.ndarray:
-        """Attitude error history (n x 3), rad."""
-        return self.x[:, 6:9]
 
     def at(self, times: Union[float, Sequence[float]]) -> StateTable:
         """The states at ``times`` (s), linearly interpolated between stored times (exact on the grid).
