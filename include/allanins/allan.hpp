@@ -13,7 +13,10 @@
 ///   points). Every statistic here is a second or third difference of phase, blind to a constant rate,
 ///   so the result is unchanged in exact arithmetic; numerically it keeps a channel that carries a
 ///   large constant (gravity on an accelerometer, Earth rate on a gyro) from burying the noise under the
-///   rounding error of a steep ramp. The running sum is Kahan-compensated.
+///   rounding error of a steep ramp. The running sum is Kahan-compensated; a long record is integrated
+///   in sixteen parts that run side by side (and on two threads when it is large), in three passes
+///   over memory where a plain copy, check, mean and sum took seven. The record lives in a buffer that is neither zeroed nor
+///   faulted in 4 KiB pages (detail/phase_record.hpp).
 /// - Definitions (tau = m tau0; sums over the n terms, deviations in the units of the rate input):
 ///     oadev^2 = sum (u[i+2m] - 2u[i+m] + u[i])^2 / (2 m^2 n),          n = Nx - 2m     (SP 1065 eq. 11)
 ///     adev^2  = the same with i = 0, m, 2m, ...,                    n = floor((Nx-1)/m) - 1 (eq. 7)
@@ -37,6 +40,7 @@
 #include <vector>
 
 #include "allanins/detail/allan_kernels.hpp"
+#include "allanins/detail/phase_record.hpp"
 #include "allanins/errors.hpp"
 #include "allanins/tau_grid.hpp"
 
@@ -116,91 +120,141 @@ inline std::int64_t min_samples(Statistic s, DataType t) {
     return t == DataType::phase ? nx : nx - 1;
 }
 
-/// In-place inclusive prefix sum of v[0..n), Kahan-compensated. The record is cut into kLanes chunks
-/// whose running sums advance together (independent dependency chains, so the compensated sum costs
-/// about what a plain one does); each chunk starts from the compensated total of the chunks before it.
-inline void compensated_prefix_sum(double* v, Eigen::Index n) {
-    constexpr Eigen::Index kLanes = 8;
-    if (n < 64 * kLanes) {
-        double s = 0.0, c = 0.0;
-        for (Eigen::Index i = 0; i < n; ++i) {
-            const double y = v[i] - c;
-            const double t = s + y;
-            c = (t - s) - y;
-            s = t;
-            v[i] = s;
-        }
+/// One step of a Kahan-compensated running sum: adds @p x to @p s (compensation @p c), returns the new sum.
+inline double kahan_add(double& s, double& c, double x) {
+    const double y = x - c;
+    const double t = s + y;
+    c = (t - s) - y;
+    s = t;
+    return t;
+}
+
+/// Throws naming the first non-finite sample among the @p n samples at @p x of channel @p c.
+template <typename Scalar>
+[[noreturn]] void throw_first_non_finite(const Scalar* x, Eigen::Index n, Eigen::Index c) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const double v = static_cast<double>(x[i]);
+        if (!std::isfinite(v)) throw_invalid("sample ", i, " of channel ", c, " is not finite (", v, ")");
+    }
+    throw_invalid("the samples of channel ", c, " are too large to be summed in double precision");
+}
+
+/// Sum of (x[i] - ref) over the @p n samples at @p x, in double (vectorised). Not finite when a sample is not.
+template <typename Scalar>
+double sum_minus(const Scalar* x, Eigen::Index n, double ref) {
+    return (Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(x, n).template cast<double>().array() - ref).sum();
+}
+
+/// u[1..N] = Kahan-compensated running sum of (x[i] - mean) * scale, u[0] = 0, for the N contiguous
+/// samples at @p x of channel @p c (x may be u + 1).
+template <typename Scalar>
+void integrate(const Scalar* x, Eigen::Index N, Eigen::Index c, double scale, double* u) {
+    u[0] = 0.0;
+    constexpr Eigen::Index kLanes = 8, kParts = 2 * kLanes;
+    if (N < 64 * kParts) {
+        double mean = sum_minus(x, N, 0.0);
+        if (!std::isfinite(mean)) throw_first_non_finite(x, N, c);
+        mean /= static_cast<double>(N);
+        double s = 0.0, k = 0.0;
+        for (Eigen::Index i = 0; i < N; ++i) u[i + 1] = kahan_add(s, k, (static_cast<double>(x[i]) - mean) * scale);
         return;
     }
-    const Eigen::Index L = (n + kLanes - 1) / kLanes;
-    double s[kLanes], c[kLanes];
-    // lane totals, then their compensated prefix: the starting value of each lane
-    double off = 0.0, offc = 0.0;
-    for (Eigen::Index k = 0; k < kLanes; ++k) {
-        const Eigen::Index b = k * L, e = std::min(n, b + L);
-        const double tot = Eigen::Map<const Eigen::VectorXd>(v + b, e - b).sum();  // vectorised, pairwise-like
-        s[k] = off;
-        c[k] = offc;
-        const double y = tot - offc;
-        const double t = off + y;
-        offc = (t - off) - y;
-        off = t;
+    // The record is cut into kParts parts of L samples (the last may be shorter); the parts are the
+    // same whatever the thread count, and so is the result.
+    // 1. The mean: the parts' sums of (x - x[0]), so that a large constant cancels exactly.
+    // 2. Each part's own compensated running sum of (x - mean) * scale, from zero. Eight parts advance
+    //    together: eight independent chains hide the latency of the dependent additions.
+    // 3. Each part's start, the compensated sum of the totals of the parts before it, is added to it.
+    //    Taking the totals from step 2 itself (not from a separate sum) leaves no step at the joins.
+    const Eigen::Index L = (N + kParts - 1) / kParts;
+    auto length = [L, N](Eigen::Index k) { return std::min(N, (k + 1) * L) - k * L; };
+    const double ref = static_cast<double>(x[0]);
+    double part_sum[kParts], total[kParts], total_c[kParts];
+    const bool threads = 4.0 * static_cast<double>(N) >= kParallelWork;
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) if (threads)
+#endif
+    for (Eigen::Index k = 0; k < kParts; ++k) part_sum[k] = sum_minus(x + k * L, length(k), ref);
+    double sum = 0.0, sum_c = 0.0;
+    for (Eigen::Index k = 0; k < kParts; ++k) {
+        if (!std::isfinite(part_sum[k])) throw_first_non_finite(x, N, c);
+        kahan_add(sum, sum_c, part_sum[k]);
     }
-    const Eigen::Index last = n - (kLanes - 1) * L;  // length of the last lane (<= L)
-    auto step = [&](Eigen::Index k, Eigen::Index j) {
-        double& x = v[k * L + j];
-        const double y = x - c[k];
-        const double t = s[k] + y;
-        c[k] = (t - s[k]) - y;
-        s[k] = t;
-        x = t;
-    };
-    for (Eigen::Index j = 0; j < last; ++j) {
+    const double mean = ref + sum / static_cast<double>(N);
+    if (!std::isfinite(mean)) throw_first_non_finite(x, N, c);
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) if (threads)
+#endif
+    for (Eigen::Index g = 0; g < 2; ++g) {
+        double ss[kLanes] = {}, cc[kLanes] = {};
+        const Eigen::Index shortest = length(g * kLanes + kLanes - 1);  // only the very last part is shorter
+        const Scalar* xg = x + g * kLanes * L;
+        double* ug = u + 1 + g * kLanes * L;
+        for (Eigen::Index j = 0; j < shortest; ++j) {
 #if defined(__GNUC__)
 #pragma GCC unroll 8
 #endif
-        for (Eigen::Index k = 0; k < kLanes; ++k) step(k, j);
+            for (Eigen::Index k = 0; k < kLanes; ++k)
+                ug[k * L + j] = kahan_add(ss[k], cc[k], (static_cast<double>(xg[k * L + j]) - mean) * scale);
+        }
+        for (Eigen::Index j = shortest; j < L; ++j)
+            for (Eigen::Index k = 0; k < kLanes - 1; ++k)
+                ug[k * L + j] = kahan_add(ss[k], cc[k], (static_cast<double>(xg[k * L + j]) - mean) * scale);
+        for (Eigen::Index k = 0; k < kLanes; ++k) {
+            total[g * kLanes + k] = ss[k];
+            total_c[g * kLanes + k] = cc[k];
+        }
     }
-    for (Eigen::Index j = last; j < L; ++j)
-        for (Eigen::Index k = 0; k < kLanes - 1; ++k) step(k, j);
-}
-
-/// Throws naming the first non-finite sample of channel @p c (called once a channel is known to hold one).
-template <typename Derived>
-[[noreturn]] void throw_first_non_finite(const Eigen::MatrixBase<Derived>& data, Eigen::Index c) {
-    for (Eigen::Index i = 0; i < data.rows(); ++i)
-        if (!std::isfinite(static_cast<double>(data(i, c))))
-            throw_invalid("sample ", i, " of channel ", c, " is not finite (", static_cast<double>(data(i, c)), ")");
-    throw_invalid("channel ", c, " holds a value that is not finite");
+    double start[kParts];
+    double s = 0.0, sc = 0.0;
+    for (Eigen::Index k = 0; k < kParts; ++k) {
+        start[k] = s;
+        kahan_add(s, sc, total[k]);
+        kahan_add(s, sc, -total_c[k]);  // what the part's own compensation still held back
+    }
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) if (threads)
+#endif
+    for (Eigen::Index k = 1; k < kParts; ++k) Eigen::Map<Eigen::ArrayXd>(u + 1 + k * L, length(k)) += start[k];
 }
 
 /// Writes the normalised phase record of channel @p c into @p u (see the file's design note).
+/// Rate and increment input: the mean is removed and the samples integrated in two passes over the
+/// input (integrate()); input that is not contiguous is first gathered into u. Phase input: one pass.
 /// @throws invalid_argument naming the first non-finite sample of the channel.
 template <typename Derived>
-void to_phase(const Eigen::MatrixBase<Derived>& data, Eigen::Index c, DataType type, double rate,
-              std::vector<double>& u) {
+void to_phase(const Eigen::MatrixBase<Derived>& data, Eigen::Index c, DataType type, double rate, PhaseRecord& u) {
+    using Scalar = typename Derived::Scalar;
     const Eigen::Index N = data.rows();
     const bool phase = type == DataType::phase;
     u.resize(static_cast<std::size_t>(phase ? N : N + 1));
     Eigen::Map<Eigen::VectorXd> v(u.data() + (phase ? 0 : 1), N);
-    v = data.col(c).template cast<double>();  // the one pass over the (possibly strided) input
-    if (!v.allFinite()) throw_first_non_finite(data, c);
     if (phase) {
+        v = data.col(c).template cast<double>();
         const double x0 = v[0];
         const double slope = (v[N - 1] - x0) / static_cast<double>(N - 1);
         v = ((v.array() - x0) - slope * Eigen::ArrayXd::LinSpaced(N, 0.0, static_cast<double>(N - 1))) * rate;
+        // a non-finite sample makes its term NaN, and 0 * NaN is NaN: the sum is 0 exactly when all are finite
+        if (!((v.array() * 0.0).sum() == 0.0)) {
+            v = data.col(c).template cast<double>();  // name the sample as given
+            throw_first_non_finite(v.data(), N, c);
+        }
         return;
     }
     const double scale = type == DataType::increment ? rate : 1.0;
-    // The mean to the precision of the data: a vectorised pairwise-style sum, then one correction pass.
-    double mean = v.mean();
-    mean += (v.array() - mean).mean();
-    v = (v.array() - mean) * scale;
-    u[0] = 0.0;
-    compensated_prefix_sum(v.data(), N);
+    if constexpr (bool(Derived::Flags & Eigen::DirectAccessBit)) {
+        const Scalar* x = data.derived().data() + c * data.derived().colStride();
+        const Eigen::Index stride = data.derived().rowStride();
+        if (stride == 1) {
+            integrate(x, N, c, scale, u.data());
+            return;
+        }
+    }
+    v = data.col(c).template cast<double>();  // gathered once; integrated in place
+    integrate(v.data(), N, c, scale, u.data());
 }
 
-inline double statistic_value(Statistic st, const std::vector<double>& u, std::int64_t m, std::int64_t n,
+inline double statistic_value(Statistic st, const PhaseRecord& u, std::int64_t m, std::int64_t n,
                               double tau0) {
     const double* p = u.data();
     const auto nx = static_cast<Eigen::Index>(u.size());
@@ -267,7 +321,7 @@ AllanResult deviation(Statistic s, const Eigen::MatrixBase<Derived>& data, doubl
         r.n.row(k).setConstant(number_of_terms(s, nx, r.m[static_cast<std::size_t>(k)]));
     }
 
-    std::vector<double> u;
+    detail::PhaseRecord u;
     std::vector<double> sums(static_cast<std::size_t>(M));
     for (Eigen::Index c = 0; c < data.cols(); ++c) {
         detail::to_phase(data, c, type, rate, u);

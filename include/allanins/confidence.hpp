@@ -135,7 +135,8 @@ inline void remove_quadratic(std::vector<double>& x) {
 }
 
 /// Lag-1 ACF noise identification of phase decimated by m (see the design note).
-inline int noise_id_acf(const std::vector<double>& u, std::int64_t m, int dmax) {
+template <typename Record>
+int noise_id_acf(const Record& u, std::int64_t m, int dmax) {
     const std::size_t n_dec = (u.size() + static_cast<std::size_t>(m) - 1) / static_cast<std::size_t>(m);
     std::vector<double> x(std::min(n_dec, kAcfMaxPoints));
     for (std::size_t i = 0, j = 0; j < x.size(); i += static_cast<std::size_t>(m), ++j) x[j] = u[i];
@@ -158,8 +159,9 @@ inline double b1_theory(double N, int mu) {
 
 /// B1-ratio noise identification (with R(n) for phase noise) at averaging factor m; returns
 /// `fallback` when there are fewer than 3 averages.
-inline int noise_id_b1(const std::vector<double>& u, std::int64_t m, int fallback, bool overlapping,
-                       double ovar_hint = -1.0) {
+template <typename Record>
+int noise_id_b1(const Record& u, std::int64_t m, int fallback, bool overlapping,
+                double ovar_hint = -1.0) {
     const auto nx = static_cast<std::int64_t>(u.size());
     const std::int64_t nb = (nx - 1) / m;
     if (nb < 3) return fallback;
@@ -218,10 +220,12 @@ inline int noise_id_b1(const std::vector<double>& u, std::int64_t m, int fallbac
 
 /// @brief Identifies the power-law noise type alpha (S_y ~ f^alpha) of normalised phase @p u at
 /// averaging factor @p m for statistic @p s (see the design note). @p fallback is used where the data
-/// are too short for any method (fewer than 3 averages).
+/// are too short for any method (fewer than 3 averages). @p u is any contiguous vector of double
+/// (std::vector<double>, or detail::PhaseRecord as to_phase() writes it).
 /// @p oavar, when >= 0, is the overlapping Allan variance of @p u at @p m (saves a pass over the data).
-inline int identify_noise(const std::vector<double>& u, std::int64_t m, Statistic s, int fallback = 0,
-                          double oavar = -1.0) {
+template <typename Record>
+int identify_noise(const Record& u, std::int64_t m, Statistic s, int fallback = 0,
+                   double oavar = -1.0) {
     const auto nx = static_cast<std::int64_t>(u.size());
     const std::int64_t n_dec = (nx + m - 1) / m;
     const int a = n_dec >= 30 ? detail::noise_id_acf(u, m, difference_order(s))
@@ -275,7 +279,7 @@ ConfidenceResult confidence(const AllanResult& r, const Eigen::MatrixBase<Derive
     ALLANINS_CHECK(cl > 0.0 && cl < 1.0, "the confidence level must be in (0, 1), got ", cl);
     const Eigen::Index M = r.dev.rows(), C = r.dev.cols();
     Eigen::MatrixXi alpha(M, C);
-    std::vector<double> u;
+    detail::PhaseRecord u;
     const double rate = 1.0 / r.tau0;
     for (Eigen::Index c = 0; c < C; ++c) {
         detail::to_phase(data, c, type, rate, u);

@@ -4,11 +4,16 @@
 
 #include <allanins/allan.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 #include "nbs_data.hpp"
 
@@ -296,6 +301,90 @@ TEST(Grids, OctaveDecadePerDecadeAllAndList) {
     const auto r = allanins::oadev(y, 1.0);
     EXPECT_EQ(r.n(r.n.rows() - 1, 0), 1001 - 2 * 256);
 }
+
+// Long records take the two-pass, sixteen-part integration (allan.hpp, integrate()); these check it
+// against a direct evaluation of the frequency-form definition in long double.
+long double oadev_direct(const Eigen::VectorXd& y, std::int64_t m) {
+    const auto M = static_cast<std::int64_t>(y.size());
+    std::vector<long double> prefix(static_cast<std::size_t>(M + 1), 0.0L);
+    for (std::int64_t i = 0; i < M; ++i) prefix[static_cast<std::size_t>(i + 1)] = prefix[static_cast<std::size_t>(i)] + y[i];
+    auto avg = [&](std::int64_t j) {
+        return (prefix[static_cast<std::size_t>(j + m)] - prefix[static_cast<std::size_t>(j)]) / static_cast<long double>(m);
+    };
+    long double s = 0.0L;
+    std::int64_t n = 0;
+    for (std::int64_t j = 0; j + 2 * m <= M; ++j, ++n) {
+        const long double d = avg(j + m) - avg(j);
+        s += d * d;
+    }
+    return std::sqrt(s / (2.0L * static_cast<long double>(n)));
+}
+
+TEST(LongRecord, PartsIntegrationMatchesTheDefinition) {
+    // an odd length, so that the last of the sixteen parts is shorter than the others; a drifting rate
+    // on a large offset, so that the parts' totals differ widely
+    std::mt19937_64 gen(2024);
+    std::normal_distribution<double> g;
+    const Eigen::Index N = 160'037;
+    Eigen::VectorXd y(N);
+    double walk = 0.0;
+    for (Eigen::Index i = 0; i < N; ++i) {
+        walk += 1e-3 * g(gen);
+        y[i] = 9.80665 + 1e-3 * g(gen) + walk;
+    }
+    const std::vector<double> taus = {0.01, 0.03, 0.64, 9.99, 321.0, 800.0};
+    for (DataType type : {DataType::rate, DataType::increment}) {
+        const Eigen::VectorXd in = type == DataType::rate ? y : Eigen::VectorXd(y * 0.01);
+        const auto r = allanins::oadev(in, 100.0, type, TauSpec::list(taus));
+        for (std::size_t k = 0; k < r.m.size(); ++k) {
+            const double ref = static_cast<double>(oadev_direct(y, r.m[k]));
+            // (x - mean) rounds at |x| * 2^-53, about 1e-12 of the noise here: the limit of any double code
+            EXPECT_NEAR(r.dev(static_cast<Eigen::Index>(k), 0), ref, 1e-11 * ref) << "m = " << r.m[k];
+        }
+    }
+}
+
+TEST(LongRecord, NonFiniteSampleIsNamedWherever) {
+    const Eigen::Index N = 50'001;  // parts of 3126 samples
+    for (Eigen::Index at : {Eigen::Index{0}, Eigen::Index{3125}, Eigen::Index{3126}, Eigen::Index{31'260}, N - 1}) {
+        Eigen::MatrixXf two = Eigen::MatrixXf::Ones(N, 2);
+        two(at, 1) = at % 2 ? NAN : -INFINITY;
+        const std::string want = "sample " + std::to_string(at) + " of channel 1";
+        for (DataType type : {DataType::rate, DataType::phase}) {
+            try {
+                allanins::oadev(two, 10.0, type);
+                ADD_FAILURE() << "no exception for a bad sample at " << at;
+            } catch (const allanins::invalid_argument& e) {
+                EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+            }
+        }
+    }
+    // finite samples whose sum overflows a double are refused, not turned into NaN
+    Eigen::VectorXd huge = Eigen::VectorXd::Constant(N, 1e305);
+    huge.tail(N / 2).setConstant(-1e305);
+    huge[N - 1] = 1e308;
+    huge[N - 2] = 1e308;
+    EXPECT_THROW(allanins::oadev(huge, 1.0), allanins::invalid_argument);
+}
+
+#if defined(_OPENMP)
+TEST(LongRecord, SameResultOnOneThreadAndOnMany) {
+    // above the threshold at which the integration and the sweep run on threads
+    std::mt19937_64 gen(9);
+    std::normal_distribution<double> g;
+    Eigen::VectorXd y(6'000'000);
+    for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = g(gen);
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const auto one = allanins::oadev(y, 100.0, DataType::rate, TauSpec::decade());
+    omp_set_num_threads(std::max(2, before));
+    const auto many = allanins::oadev(y, 100.0, DataType::rate, TauSpec::decade());
+    omp_set_num_threads(before);
+    ASSERT_EQ(one.m, many.m);
+    // the parts do not depend on the thread count; the sweep adds its per-thread sums in a fixed order
+    for (Eigen::Index k = 0; k < one.dev.rows(); ++k) EXPECT_NEAR(many.dev(k, 0), one.dev(k, 0), 1e-13 * one.dev(k, 0));
+}
+#endif
 
 TEST(BadInput, NamesTheProblem) {
     const Eigen::VectorXd y = nbs1000();
