@@ -28,6 +28,10 @@ from .noise import NoiseCoefficients, fit_noise, read_slopes
 
 __all__ += ["units", "NoiseCoefficients", "fit_noise", "read_slopes"]
 
+from .planning import bias_instability_precision, bias_instability_record_length
+
+__all__ += ["bias_instability_precision", "bias_instability_record_length"]
+
 from .ins import (CoordinatedTurnTrajectory, ErrorBudget, LevelFlightTrajectory, PaperTrajectory, Propagation,
                   SampledTrajectory, ScaleFactorInput, SensorErrors, Trajectory, allowance, monte_carlo,
                   paper_scenario, propagate, propagate_increments)

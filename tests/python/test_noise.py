@@ -164,8 +164,14 @@ def test_24h_at_10hz_gyro_bias_instability():
     # them to 25 %: the white-noise line meets 0.664 B at 2.4 h (z), 2.9 h (x), 7.5 h (y), and the
     # flicker-dominated band below f_c = B^2 / (2 pi N^2) holds T f_c = 3.6, 3.0 and 1.1 independent
     # Fourier bins of a 24 h record, so even an ideal estimator has a B uncertainty of tens of percent.
+    # The Cramer-Rao bound (allanins.bias_instability_precision) puts the best 1-sigma uncertainty of
+    # ln B at 0.31, 0.57 and 0.28: no estimator has B within 25 % but by luck (bench/README_fit.md:
+    # maximum likelihood on the periodogram lands there in 27 to 60 % of 100 records).
     # What the fit must do: give either a resolved B whose 2-sigma interval holds the truth, or an upper
     # bound that holds it; and bound B tighter than from 4 h.
+    crb = [allanins.bias_instability_precision(N_TRUE[3 + c], B_TRUE[3 + c], rate=10.0, duration=86400.0)
+           for c in range(3)]
+    assert np.all(np.array(crb) > 0.25), crb
     y = allanins.synthesize(864_000, 10.0, N=N_TRUE[3:], B=B_TRUE[3:], seed=20181)
     fit = allanins.fit_noise(allanins.oadev(y, 10.0), sensors="gyro")
     y4 = allanins.synthesize(1_440_000, 100.0, N=N_TRUE[3:], B=B_TRUE[3:], seed=20181)
@@ -177,3 +183,22 @@ def test_24h_at_10hz_gyro_bias_instability():
         else:
             assert fit.B[c] >= B_TRUE[3 + c]
     assert np.all(fit.B <= fit4.B)
+
+
+@needs_synthesis
+def test_gyro_bias_instability_resolved_where_the_record_holds_it():
+    # The record the bound asks for gyro y's B to 12.5 % at 1 sigma (25 % at 2 sigma): about 345 h at
+    # 10 Hz. There the fit resolves B on all three gyros, within 25 %, and its 1-sigma uncertainty is
+    # close to the bound (it is nearly efficient, and honest about it). Over 20 seeds of this record
+    # (bench/study_bias_instability.py --hours 345 --seeds 20) every fit resolved B within 25 %.
+    hours = allanins.bias_instability_record_length(N_TRUE[4], B_TRUE[4], rate=10.0, precision=0.125) / 3600.0
+    assert 300.0 < hours < 400.0
+    n = int(hours * 3600.0 * 10.0)
+    y = allanins.synthesize(n, 10.0, N=N_TRUE[3:], B=B_TRUE[3:], seed=20181)
+    fit = allanins.fit_noise(allanins.oadev(y, 10.0), sensors="gyro")
+    print("\n%.0f h at 10 Hz\n" % hours + fit.table(channels=["gyro x", "gyro y", "gyro z"]))
+    for c in range(3):
+        crb = allanins.bias_instability_precision(N_TRUE[3 + c], B_TRUE[3 + c], rate=10.0, duration=n / 10.0)
+        assert fit.resolved.B[c]
+        assert abs(fit.B[c] / B_TRUE[3 + c] - 1.0) < 0.25
+        assert 0.8 * crb < fit.sigma.B[c] / fit.B[c] < 1.6 * crb

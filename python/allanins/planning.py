@@ -1,0 +1,148 @@
+"""How long to record: the best precision of the bias instability B that a static record can give.
+
+The bias instability shows only at the longest averaging times, where a record holds few independent
+differences, so its precision depends above all on the record's length. This module gives the
+Cramer-Rao bound on that precision: no unbiased estimator, whether it reads an Allan curve or fits a
+spectrum, does better on average. Use it to plan a qualification run, or to tell whether a record can
+resolve B at all::
+
+    N = allanins.units.from_engineering(0.0376, "gyro", "N")   # 0.0376 deg/sqrt(h) -> rad/sqrt(s)
+    B = allanins.units.from_engineering(0.0206, "gyro", "B")   # 0.0206 deg/h -> rad/s
+    allanins.bias_instability_precision(N, B, rate=10.0, duration=86400.0)   # about 0.6: 60 % (1 sigma)
+    allanins.bias_instability_record_length(N, B, rate=10.0, precision=0.125) / 86400   # days
+
+The bound comes from the Whittle approximation of the likelihood: the periodogram ordinates at
+f_k = k / T (k = 1 .. n/2) are independent, exponential, with mean the two-sided rate PSD
+S(f) = N^2 + B^2 / (2 pi f) + K^2 / (4 pi^2 f^2) (IEEE Std 952 annex C; the flicker level is the one
+whose Allan floor is B sqrt(2 ln 2 / pi)). The Fisher information of the log-levels theta_j = ln h_j is
+I_jl = sum_k x_j(f_k) x_l(f_k), x_j the share of term j in S(f_k); N (and K where given) are nuisance
+parameters, so sd(ln B) = sqrt((I^-1)_BB) / 2. With the crossover frequency f_c = B^2 / (2 pi N^2)
+and T f_c >> 1 this tends to 1 / (2 sqrt(T f_c)): the precision grows only as the square root of the
+number of spectral bins where flicker noise dominates white noise.
+
+Units: N in u*sqrt(s), B in u, K in u/sqrt(s), for one rate unit u (SI: rad/s or m/s^2); rate in Hz,
+duration in s.
+"""
+from __future__ import annotations
+
+from numbers import Real
+
+import numpy as np
+
+__all__ = ["bias_instability_precision", "bias_instability_record_length"]
+
+# bins summed one by one; beyond, geometric groups of bins (the shares are smooth in log f)
+_EXACT_BINS = 1 << 16
+_GROUP_RATIO = 1.005
+
+
+def _positive(name: str, value, allow_zero: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
+    v = float(value)
+    if not np.isfinite(v) or v < 0.0 or (v == 0.0 and not allow_zero):
+        raise ValueError(f"{name} must be {'non-negative' if allow_zero else 'positive'} and finite, got {value!r}")
+    return v
+
+
+def _bins(n_bins: int) -> tuple[np.ndarray, np.ndarray]:
+    """Bin indices k (as float) and how many bins each stands for, covering k = 1 .. n_bins."""
+    exact = np.arange(1, min(n_bins, _EXACT_BINS) + 1, dtype=float)
+    if n_bins <= _EXACT_BINS:
+        return exact, np.ones_like(exact)
+    edges = [float(_EXACT_BINS + 1)]
+    while edges[-1] <= n_bins:
+        edges.append(max(np.floor(edges[-1] * _GROUP_RATIO), edges[-1] + 1.0))
+    edges = np.minimum(np.array(edges), n_bins + 1.0)
+    edges = np.unique(edges)
+    lo, hi = edges[:-1], edges[1:]
+    mid = np.sqrt(lo * (hi - 1.0))  # geometric middle of the bins lo .. hi-1
+    return np.concatenate([exact, mid]), np.concatenate([np.ones_like(exact), hi - lo])
+
+
+def _sd_log_b(N: float, B: float, K: float, rate: float, duration: float) -> float:
+    n_bins = int(np.floor(rate * duration / 2.0))
+    if n_bins < 2:
+        raise ValueError(f"a record of {duration} s at {rate} Hz has fewer than 2 spectral bins")
+    k, weight = _bins(n_bins)
+    f = k / duration
+    terms = [np.full_like(f, N * N), B * B / (2.0 * np.pi * f)]
+    if K > 0.0:
+        terms.append(K * K / (4.0 * np.pi ** 2 * f * f))
+    s = np.sum(terms, axis=0)
+    shares = np.array([t / s for t in terms])
+    info = (shares * weight) @ shares.T
+    # the information on ln B^2 left once the other levels are estimated too (a Schur complement)
+    other = [j for j in range(len(terms)) if j != 1]
+    i_oo, i_ob = info[np.ix_(other, other)], info[other, 1]
+    left = info[1, 1] - i_ob @ np.linalg.solve(i_oo, i_ob)
+    if not left > 1e-12 * info[1, 1]:
+        return float("inf")  # the other terms explain the spectrum wherever flicker shows
+    return 0.5 / float(np.sqrt(left))
+
+
+def bias_instability_precision(N: float, B: float, *, rate: float, duration: float, K: float = 0.0) -> float:
+    """Smallest attainable 1-sigma relative uncertainty of the bias instability B (Cramer-Rao bound).
+
+    Parameters
+    ----------
+    N : float
+        Angle / velocity random walk, in u*sqrt(s) (rad/sqrt(s), m/s/sqrt(s)); > 0.
+    B : float
+        Bias instability, in u (rad/s, m/s^2); > 0.
+    rate : float
+        Sample rate, Hz.
+    duration : float
+        Record length, s.
+    K : float, optional
+        Rate random walk, in u/sqrt(s) (rad/s/sqrt(s), m/s^2/sqrt(s)); it competes with B at long tau.
+
+    Returns
+    -------
+    float
+        sd(ln B): about the relative standard deviation of any unbiased estimate of B from such a record;
+        inf where the other terms hide B entirely.
+
+    Raises
+    ------
+    ValueError, TypeError
+        A coefficient, rate or duration that is not a positive finite number; a record with fewer
+        than 2 spectral bins.
+    """
+    N, B = _positive("N", N), _positive("B", B)
+    K = _positive("K", K, allow_zero=True)
+    rate, duration = _positive("rate", rate), _positive("duration", duration)
+    return _sd_log_b(N, B, K, rate, duration)
+
+
+def bias_instability_record_length(N: float, B: float, *, rate: float, precision: float = 0.25,
+                                   K: float = 0.0) -> float:
+    """Shortest record (s) whose Cramer-Rao bound on sd(ln B) is at most ``precision``.
+
+    Same units as :func:`bias_instability_precision`. ``precision`` is a 1-sigma relative uncertainty:
+    to have B within 25 % at two standard deviations, ask for 0.125. Where rate random walk K is given,
+    it takes its share of the long-tau information and the record must be longer; when no record under
+    1e10 s reaches the precision, ValueError says so.
+    """
+    N, B = _positive("N", N), _positive("B", B)
+    K = _positive("K", K, allow_zero=True)
+    rate, precision = _positive("rate", rate), _positive("precision", precision)
+    if precision >= 1.0:
+        raise ValueError(f"precision is a relative standard deviation below 1, got {precision!r}")
+    lo = 4.0 / rate  # at least 2 bins
+    hi = lo
+    limit = 1e10  # s, about 300 years
+    while _sd_log_b(N, B, K, rate, hi) > precision:
+        lo, hi = hi, hi * 2.0
+        if hi > limit:
+            raise ValueError(f"no record shorter than {limit:.0e} s reaches sd(ln B) = {precision}"
+                             + (" (rate random walk K hides B)" if K > 0.0 else ""))
+    for _ in range(60):  # bisection on log T
+        mid = np.sqrt(lo * hi)
+        if _sd_log_b(N, B, K, rate, mid) > precision:
+            lo = mid
+        else:
+            hi = mid
+        if hi / lo < 1.0 + 1e-6:
+            break
+    return float(hi)
