@@ -75,6 +75,7 @@ def main() -> int:
     # as half the width of the central 68 % of ln(B_ML / B), which a normal law would put at 1 sd
     print(f"{'':8} {'CRB sd(lnB)':>11} {'ML 68%/2':>10} {'ML <25%':>8} {'fit resolved':>12} "
           f"{'fit res. <25%':>13} {'bound holds':>11} {'median bound':>12} {'T for 25% 1sd':>13} {'T for 25% 2sd':>13}")
+    notes = []
     for c, name in enumerate(names):
         crb = allanins.bias_instability_precision(N[c], B[c], rate=args.rate, duration=n / args.rate)
         log_ml = np.log(np.maximum(ml[:, c], 1e-300) / B[c])
@@ -84,15 +85,17 @@ def main() -> int:
         within_fit = np.mean(res & (np.abs(fit_val[:, c] / B[c] - 1.0) < 0.25))
         if res.any():
             r = fit_val[res, c] / B[c]
-            print(f"  {name}: resolved fits, B / truth: median {np.median(r):.3f}, "
-                  f"68 % half-width of ln {0.5 * np.diff(np.percentile(np.log(r), [15.865, 84.135]))[0]:.3f}")
+            notes.append(f"{name}: resolved fits, B / truth: median {np.median(r):.3f}, 68 % half-width of "
+                         f"ln(B / truth) {0.5 * np.diff(np.percentile(np.log(r), [15.865, 84.135]))[0]:.3f}")
         unres = ~res
-        holds = np.mean(fit_val[unres, c] >= B[c]) if unres.any() else float("nan")
-        median_bound = np.median(fit_val[unres, c] / B[c]) if unres.any() else float("nan")
+        holds = f"{np.mean(fit_val[unres, c] >= B[c]):.0%}" if unres.any() else "-"
+        median_bound = f"{np.median(fit_val[unres, c] / B[c]):.2f}x" if unres.any() else "-"
         t1 = allanins.bias_instability_record_length(N[c], B[c], rate=args.rate, precision=0.25) / 3600.0
         t2 = allanins.bias_instability_record_length(N[c], B[c], rate=args.rate, precision=0.125) / 3600.0
         print(f"{name:8} {crb:11.3f} {half68:10.3f} {within_ml:8.0%} {np.mean(res):12.0%} "
-              f"{within_fit:13.0%} {holds:11.0%} {median_bound:11.2f}x {t1:12.0f}h {t2:12.0f}h")
+              f"{within_fit:13.0%} {holds:>11} {median_bound:>12} {t1:12.0f}h {t2:12.0f}h")
+    for line in notes:
+        print(line)
     return 0
 
 

@@ -1,5 +1,5 @@
 // Noise-coefficient fit and slope reading: exact model curves (closed forms), synthetic white noise
-// and random walks generated here, resolution flags and bounds, input checks and speed.
+// and random walks generated here, resolution flags and bounds, input checks.
 #include <gtest/gtest.h>
 
 #include <allanins/noise_fit.hpp>
