@@ -447,6 +447,24 @@ inline Scalar ins_max_du(Scalar dt) {
     return dt / Scalar(2);
 }
 
+/// One output step of the sqrt(t) scheme: RK4 in u from sqrt(k dt) to sqrt((k + 1) dt), split into
+/// sub-steps of at most ins_max_du(dt), which happens only within the first second. u advances by the
+/// same rounding as rk4_step's last stage, so the next step's first stage finds its inputs cached.
+template <typename Scalar, typename Rhs, typename X>
+ALLANINS_RK4_INLINE void ins_sqrt_t_step(Rhs&& rhs, Scalar& u, X& x, std::size_t k, Scalar dt) {
+    const Scalar u0 = u;
+    const Scalar u1 = std::sqrt(static_cast<Scalar>(k + 1) * dt);
+    const Scalar span = u1 - u0;
+    const Scalar du_max = ins_max_du(dt);
+    const std::size_t m = span > du_max ? static_cast<std::size_t>(std::ceil(span / du_max)) : std::size_t(1);
+    for (std::size_t j = 1; j <= m; ++j) {
+        const Scalar target = (j == m) ? u1 : u0 + span * static_cast<Scalar>(j) / static_cast<Scalar>(m);
+        const Scalar h = target - u;
+        x = rk4_step(rhs, u, x, h);
+        u = u + h;
+    }
+}
+
 /// Envelope runs of m = columns sets of terms at once (one trajectory sampling for all), in the
 /// variable u = sqrt(t): dX/du = 2u (A(t) X + R(t)) + S(t). Column j of the 9 x m state is the run of
 /// terms[j]. Cols = 1 (a single run, fixed size) or Eigen::Dynamic.
@@ -501,19 +519,9 @@ public:
         };
         State X = State::Zero(9, m_);
         observer(std::size_t(0), Scalar(0), static_cast<const State&>(X));
-        const Scalar du_max = ins_max_du(dt);
         Scalar u = Scalar(0);
         for (std::size_t k = 0; k < n_steps; ++k) {
-            const Scalar u0 = u;
-            const Scalar u1 = std::sqrt(static_cast<Scalar>(k + 1) * dt);
-            const Scalar span = u1 - u0;
-            const std::size_t m = span > du_max ? static_cast<std::size_t>(std::ceil(span / du_max)) : std::size_t(1);
-            for (std::size_t j = 1; j <= m; ++j) {
-                const Scalar target = (j == m) ? u1 : u0 + span * static_cast<Scalar>(j) / static_cast<Scalar>(m);
-                const Scalar h = target - u;
-                X = rk4_step(rhs, u, X, h);
-                u = u + h;  // the same rounding as rk4_step's last stage: the next first stage hits the cache
-            }
+            ins_sqrt_t_step(rhs, u, X, k, dt);
             const Scalar t_k = static_cast<Scalar>(k + 1) * dt;
             if (any_q_) {
                 forcing(u);
@@ -673,24 +681,9 @@ void ins_envelope_kernel(const Trajectory<Scalar>& traj, const ins_terms<Scalar>
     auto loop = [&](auto& rhs, auto x, auto&& C_at) {
         Vector9<Scalar> y = Vector9<Scalar>::Zero();
         observer(std::size_t(0), Scalar(0), static_cast<const Vector9<Scalar>&>(y));
-        const Scalar du_max = ins_max_du(dt);
         Scalar u = Scalar(0);
         for (std::size_t k = 0; k < n_steps; ++k) {
-            const Scalar u0 = u;
-            const Scalar u1 = std::sqrt(static_cast<Scalar>(k + 1) * dt);
-            const Scalar span = u1 - u0;
-            if (span > du_max) {  // only within the first second: sub-steps of at most du_max
-                const std::size_t m = static_cast<std::size_t>(std::ceil(span / du_max));
-                for (std::size_t j = 1; j <= m; ++j) {
-                    const Scalar target = (j == m) ? u1 : u0 + span * static_cast<Scalar>(j) / static_cast<Scalar>(m);
-                    const Scalar h = target - u;
-                    x = rk4_step(rhs, u, x, h);
-                    u = u + h;  // the same rounding as rk4_step's last stage (cache hit next step)
-                }
-            } else {
-                x = rk4_step(rhs, u, x, span);
-                u = u + span;
-            }
+            ins_sqrt_t_step(rhs, u, x, k, dt);
             if (has_q) {
                 const ins_mat3<Scalar> C = C_at(u);
                 y << get(x, 0) - C * T.Q_a, get(x, 1), get(x, 2) + C * T.Q_g;
@@ -783,19 +776,9 @@ void ins_envelope_const_multi(const Trajectory<Scalar>& traj, const std::vector<
     St x{};
     using Out = Eigen::Matrix<Scalar, 9, Cols>;
     observer(std::size_t(0), Scalar(0), static_cast<const Out&>(Out(Eigen::Map<const Out>(x.v))));
-    const Scalar du_max = ins_max_du(dt);
     Scalar u = Scalar(0);
     for (std::size_t k = 0; k < n_steps; ++k) {
-        const Scalar u0 = u;
-        const Scalar u1 = std::sqrt(static_cast<Scalar>(k + 1) * dt);
-        const Scalar span = u1 - u0;
-        const std::size_t m = span > du_max ? static_cast<std::size_t>(std::ceil(span / du_max)) : std::size_t(1);
-        for (std::size_t j = 1; j <= m; ++j) {
-            const Scalar target = (j == m) ? u1 : u0 + span * static_cast<Scalar>(j) / static_cast<Scalar>(m);
-            const Scalar h = target - u;
-            x = rk4_step(rhs, u, x, h);
-            u = u + h;
-        }
+        ins_sqrt_t_step(rhs, u, x, k, dt);
         const Out X = Eigen::Map<const Out>(x.v);
         observer(k + 1, static_cast<Scalar>(k + 1) * dt, X);
     }

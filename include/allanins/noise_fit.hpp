@@ -198,52 +198,55 @@ inline Eigen::VectorXd nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, 
     return x;
 }
 
+/// The columns of @p Aw marked in @p free, each scaled to unit norm (a zero column is left as it is):
+/// the scaling keeps the least-squares factorisations well conditioned whatever the terms' units.
+struct FreeColumns {
+    std::vector<Eigen::Index> idx;  ///< which columns of Aw
+    Eigen::MatrixXd A;              ///< those columns, scaled
+    Eigen::VectorXd scale;          ///< the norms they were divided by
+
+    FreeColumns(const Eigen::MatrixXd& Aw, const std::vector<bool>& free) {
+        for (Eigen::Index j = 0; j < Aw.cols(); ++j)
+            if (free[static_cast<std::size_t>(j)]) idx.push_back(j);
+        const auto q = static_cast<Eigen::Index>(idx.size());
+        A.resize(Aw.rows(), q);
+        scale.resize(q);
+        for (Eigen::Index k = 0; k < q; ++k) {
+            A.col(k) = Aw.col(idx[static_cast<std::size_t>(k)]);
+            scale[k] = A.col(k).norm() > 0.0 ? A.col(k).norm() : 1.0;
+            A.col(k) /= scale[k];
+        }
+    }
+    Eigen::Index size() const { return static_cast<Eigen::Index>(idx.size()); }
+};
+
 /// Covariance of the unconstrained weighted LS on the columns in @p free (others held), p x p with
 /// zeros elsewhere.
 inline Eigen::MatrixXd ls_covariance(const Eigen::MatrixXd& Aw, const std::vector<bool>& free) {
     const Eigen::Index p = Aw.cols();
-    std::vector<Eigen::Index> idx;
-    for (Eigen::Index j = 0; j < p; ++j)
-        if (free[static_cast<std::size_t>(j)]) idx.push_back(j);
     Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(p, p);
-    if (idx.empty()) return cov;
-    const auto q = static_cast<Eigen::Index>(idx.size());
-    Eigen::MatrixXd Af(Aw.rows(), q);
-    Eigen::VectorXd scale(q);
-    for (Eigen::Index k = 0; k < q; ++k) {
-        Af.col(k) = Aw.col(idx[static_cast<std::size_t>(k)]);
-        scale[k] = Af.col(k).norm() > 0.0 ? Af.col(k).norm() : 1.0;
-        Af.col(k) /= scale[k];
-    }
+    const FreeColumns f(Aw, free);
+    const Eigen::Index q = f.size();
+    if (q == 0) return cov;
     // (Af' Af)^-1 = R^-1 R^-T from the QR factors, without forming the normal matrix
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Af);
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(f.A);
     const Eigen::MatrixXd Rm = qr.matrixQR().topRows(q).template triangularView<Eigen::Upper>();
     const Eigen::MatrixXd Rinv = Rm.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(q, q));
     const Eigen::MatrixXd inv = Rinv * Rinv.transpose();
     for (Eigen::Index a = 0; a < q; ++a)
         for (Eigen::Index b = 0; b < q; ++b)
-            cov(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(b)]) = inv(a, b) / (scale[a] * scale[b]);
+            cov(f.idx[static_cast<std::size_t>(a)], f.idx[static_cast<std::size_t>(b)]) =
+                inv(a, b) / (f.scale[a] * f.scale[b]);
     return cov;
 }
 
 /// Unconstrained weighted LS on the columns in @p free (others zero).
 inline Eigen::VectorXd ls_solve(const Eigen::MatrixXd& Aw, const Eigen::VectorXd& bw, const std::vector<bool>& free) {
-    const Eigen::Index p = Aw.cols();
-    std::vector<Eigen::Index> idx;
-    for (Eigen::Index j = 0; j < p; ++j)
-        if (free[static_cast<std::size_t>(j)]) idx.push_back(j);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(p);
-    if (idx.empty()) return x;
-    const auto q = static_cast<Eigen::Index>(idx.size());
-    Eigen::MatrixXd Af(Aw.rows(), q);
-    Eigen::VectorXd scale(q);
-    for (Eigen::Index k = 0; k < q; ++k) {
-        Af.col(k) = Aw.col(idx[static_cast<std::size_t>(k)]);
-        scale[k] = Af.col(k).norm() > 0.0 ? Af.col(k).norm() : 1.0;
-        Af.col(k) /= scale[k];
-    }
-    const Eigen::VectorXd z = Af.colPivHouseholderQr().solve(bw);
-    for (Eigen::Index k = 0; k < q; ++k) x[idx[static_cast<std::size_t>(k)]] = z[k] / scale[k];
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(Aw.cols());
+    const FreeColumns f(Aw, free);
+    if (f.size() == 0) return x;
+    const Eigen::VectorXd z = f.A.colPivHouseholderQr().solve(bw);
+    for (Eigen::Index k = 0; k < f.size(); ++k) x[f.idx[static_cast<std::size_t>(k)]] = z[k] / f.scale[k];
     return x;
 }
 

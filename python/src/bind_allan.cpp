@@ -15,20 +15,6 @@ namespace py = pybind11;
 namespace allanins::python {
 namespace {
 
-Statistic parse_statistic(const std::string& s) {
-    for (Statistic st : {Statistic::adev, Statistic::oadev, Statistic::mdev, Statistic::tdev, Statistic::hdev,
-                         Statistic::ohdev})
-        if (s == name(st)) return st;
-    detail::throw_invalid("unknown statistic '", s, "'");
-}
-
-DataType parse_data_type(const std::string& s) {
-    if (s == "rate") return DataType::rate;
-    if (s == "increment") return DataType::increment;
-    if (s == "phase") return DataType::phase;
-    detail::throw_invalid("data_type must be 'rate', 'increment' or 'phase', got '", s, "'");
-}
-
 TauSpec parse_grid(const std::string& kind, int points, const std::vector<double>& taus) {
     if (kind == "octave") return TauSpec::octave();
     if (kind == "decade") return TauSpec::decade();

@@ -19,26 +19,12 @@ namespace py = pybind11;
 namespace allanins::python {
 namespace {
 
-Statistic statistic_from(const std::string& s) {
-    for (Statistic st : {Statistic::adev, Statistic::oadev, Statistic::mdev, Statistic::tdev, Statistic::hdev,
-                         Statistic::ohdev})
-        if (s == name(st)) return st;
-    detail::throw_invalid("unknown statistic '", s, "'");
-}
-
-DataType data_type_from(const std::string& s) {
-    if (s == "rate") return DataType::rate;
-    if (s == "increment") return DataType::increment;
-    if (s == "phase") return DataType::phase;
-    detail::throw_invalid("data_type must be 'rate', 'increment' or 'phase', got '", s, "'");
-}
-
 AllanResult make_result(const std::string& stat, const std::vector<std::int64_t>& m, double tau0, std::int64_t n_phase,
                         const Eigen::Ref<const Eigen::MatrixXd>& dev) {
     ALLANINS_CHECK(static_cast<Eigen::Index>(m.size()) == dev.rows(), "m has ", m.size(), " entries, dev ",
                    dev.rows(), " rows");
     AllanResult r;
-    r.statistic = statistic_from(stat);
+    r.statistic = parse_statistic(stat);
     r.tau0 = tau0;
     r.n_phase = n_phase;
     r.m = m;
@@ -59,7 +45,7 @@ py::tuple run_confidence(const std::string& stat, const Eigen::Ref<const RowMatr
     {
         py::gil_scoped_release release;
         ALLANINS_CHECK(std::isfinite(rate) && rate > 0.0, "the sample rate must be positive and finite, got ", rate, " Hz");
-        const DataType t = data_type_from(data_type);
+        const DataType t = parse_data_type(data_type);
         const std::int64_t nx = t == DataType::phase ? data.rows() : data.rows() + 1;
         const AllanResult r = make_result(stat, m, 1.0 / rate, nx, dev);
         ci = confidence(r, data, t, cl);
@@ -84,7 +70,7 @@ void bind_noise(py::module_& m) {
     m.def(
         "edf",
         [](const std::string& stat, int alpha, std::int64_t mm, std::int64_t n_phase) {
-            return edf(statistic_from(stat), alpha, mm, n_phase);
+            return edf(parse_statistic(stat), alpha, mm, n_phase);
         },
         py::arg("statistic"), py::arg("alpha"), py::arg("m"), py::arg("n_phase"),
         "Greenhall-Riley equivalent degrees of freedom for noise type alpha at averaging factor m.");
