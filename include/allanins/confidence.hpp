@@ -283,7 +283,16 @@ ConfidenceResult confidence(const AllanResult& r, const Eigen::MatrixBase<Derive
     const double rate = 1.0 / r.tau0;
     for (Eigen::Index c = 0; c < C; ++c) {
         detail::to_phase(data, c, type, rate, u);
-        // at most kAcfMaxPoints decimated points per tau: a small job, kept on one thread
+        // at most kAcfMaxPoints decimated points per tau, read with a stride of m (often a cache miss
+        // each) and worked over several times: about 25 ns a point, 100 of kParallelWork's units. On
+        // two threads when the taus together read enough of them.
+        double work = 0.0;
+        for (Eigen::Index k = 0; k < M; ++k)
+            work += 100.0 * static_cast<double>(std::min<std::int64_t>(r.n_phase / r.m[static_cast<std::size_t>(k)] + 1,
+                                                                      static_cast<std::int64_t>(detail::kAcfMaxPoints)));
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(dynamic, 1) if (work >= detail::kParallelWork)
+#endif
         for (Eigen::Index k = 0; k < M; ++k) {
             const std::int64_t m = r.m[static_cast<std::size_t>(k)];
             // -100 marks "too short": resolved below from the previous tau

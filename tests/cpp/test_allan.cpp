@@ -320,18 +320,23 @@ long double oadev_direct(const Eigen::VectorXd& y, std::int64_t m) {
     return std::sqrt(s / (2.0L * static_cast<long double>(n)));
 }
 
-TEST(LongRecord, PartsIntegrationMatchesTheDefinition) {
-    // an odd length, so that the last of the sixteen parts is shorter than the others; a drifting rate
-    // on a large offset, so that the parts' totals differ widely
-    std::mt19937_64 gen(2024);
+// offset + white noise of sd @p white + a random walk of steps of sd @p step, N samples
+Eigen::VectorXd drifting_record(std::uint64_t seed, Eigen::Index N, double offset, double white, double step) {
+    std::mt19937_64 gen(seed);
     std::normal_distribution<double> g;
-    const Eigen::Index N = 160'037;
     Eigen::VectorXd y(N);
     double walk = 0.0;
     for (Eigen::Index i = 0; i < N; ++i) {
-        walk += 1e-3 * g(gen);
-        y[i] = 9.80665 + 1e-3 * g(gen) + walk;
+        walk += step * g(gen);
+        y[i] = offset + white * g(gen) + walk;
     }
+    return y;
+}
+
+TEST(LongRecord, PartsIntegrationMatchesTheDefinition) {
+    // an odd length, so that the last of the sixteen parts is shorter than the others; a drifting rate
+    // on a large offset, so that the parts' totals differ widely
+    const Eigen::VectorXd y = drifting_record(2024, 160'037, 9.80665, 1e-3, 1e-3);
     const std::vector<double> taus = {0.01, 0.03, 0.64, 9.99, 321.0, 800.0};
     for (DataType type : {DataType::rate, DataType::increment}) {
         const Eigen::VectorXd in = type == DataType::rate ? y : Eigen::VectorXd(y * 0.01);
@@ -341,6 +346,37 @@ TEST(LongRecord, PartsIntegrationMatchesTheDefinition) {
             // (x - mean) rounds at |x| * 2^-53, about 1e-12 of the noise here: the limit of any double code
             EXPECT_NEAR(r.dev(static_cast<Eigen::Index>(k), 0), ref, 1e-11 * ref) << "m = " << r.m[k];
         }
+    }
+}
+
+TEST(LongRecord, ModifiedAllanChainsMatchTheDefinition) {
+    // sum_sq_mod runs up to eight chains, each from its own window sum, over blocks of steps; check it
+    // from one chain (m close to a third of the record) to eight, against a long-double window sum
+    const Eigen::Index N = 100'003;
+    const Eigen::VectorXd y = drifting_record(77, N, 0.5, 1.0, 2e-3);
+    std::vector<long double> u(static_cast<std::size_t>(N + 1), 0.0L);
+    long double mean = 0.0L;
+    for (Eigen::Index i = 0; i < N; ++i) mean += y[i];
+    mean /= N;
+    for (Eigen::Index i = 0; i < N; ++i) u[static_cast<std::size_t>(i + 1)] = u[static_cast<std::size_t>(i)] + (y[i] - mean);
+    const std::vector<double> taus = {1.0, 7.0, 100.0, 5000.0, 20000.0, 33000.0};
+    const auto r = allanins::mdev(y, 1.0, DataType::rate, TauSpec::list(taus));
+    for (std::size_t k = 0; k < r.m.size(); ++k) {
+        const std::int64_t m = r.m[k], nx = N + 1, n = nx - 3 * m + 1;
+        auto d2 = [&](std::int64_t i) {
+            return u[static_cast<std::size_t>(i + 2 * m)] - 2.0L * u[static_cast<std::size_t>(i + m)] + u[static_cast<std::size_t>(i)];
+        };
+        long double s = 0.0L, acc = 0.0L;
+        for (std::int64_t i = 0; i < m; ++i) s += d2(i);
+        acc = s * s;
+        for (std::int64_t j = 1; j < n; ++j) {
+            s += d2(j + m - 1) - d2(j - 1);
+            acc += s * s;
+        }
+        const double md = static_cast<double>(m);
+        const double ref = static_cast<double>(std::sqrt(acc / (2.0L * md * md * md * md * static_cast<long double>(n))));
+        EXPECT_NEAR(r.dev(static_cast<Eigen::Index>(k), 0), ref, 1e-12 * ref) << "m = " << m;
+        EXPECT_EQ(r.n(static_cast<Eigen::Index>(k), 0), n);
     }
 }
 

@@ -49,26 +49,67 @@ inline double sum_sq_diff3(const double* u, Index n, Index m, Index stride) {
 
 /// Modified Allan: sum_{j<n} s_j^2 with s_j = sum_{i=j}^{j+m-1} (u[i+2m] - 2u[i+m] + u[i]),
 /// n = Nx - 3m + 1. s_j is kept as a running window sum with Kahan compensation, so the rounding error
-/// stays at a few ulps of s instead of growing with the record length.
+/// stays at a few ulps of s instead of growing with the record length. Its steps
+/// s_j - s_{j-1} = u[j+3m-1] - 3u[j+2m-1] + 3u[j+m-1] - u[j-1] (a third difference) are computed a
+/// block at a time with vector instructions. The j range is cut into up to eight chains, each started
+/// from its own window sum (m terms, so only where that costs little) and all advancing together:
+/// independent chains of dependent additions instead of one long one.
 inline double sum_sq_mod(const double* u, Index nx, Index m) {
     const Index n = nx - 3 * m + 1;
-    auto d2 = [u, m](Index i) { return u[i + 2 * m] - 2.0 * u[i + m] + u[i]; };
-    double s = 0.0, c = 0.0;
-    for (Index i = 0; i < m; ++i) {
-        const double y = d2(i) - c;
-        const double t = s + y;
-        c = (t - s) - y;
-        s = t;
+    auto window = [u, m](Index j) {  // s_j summed directly
+        Eigen::Map<const Eigen::VectorXd> a(u + j, m), b(u + j + m, m), c(u + j + 2 * m, m);
+        return (c - 2.0 * b + a).sum();
+    };
+    constexpr Index kMaxChains = 8, kBlock = 256;
+    const Index chains = std::clamp<Index>(std::min(n / (64 * kBlock / 8), 2 * n / m), 1, kMaxChains);
+    const Index L = (n + chains - 1) / chains;  // chain length; only the last chain is shorter
+    double s[kMaxChains], c[kMaxChains], acc[kMaxChains];
+    alignas(64) double step[kMaxChains][kBlock];
+    Index len[kMaxChains];
+    for (Index q = 0; q < chains; ++q) {
+        len[q] = std::min(n, (q + 1) * L) - q * L;
+        s[q] = window(q * L);
+        c[q] = 0.0;
+        acc[q] = s[q] * s[q];
     }
-    double acc = s * s;
-    for (Index j = 1; j < n; ++j) {
-        const double y = (d2(j + m - 1) - d2(j - 1)) - c;
-        const double t = s + y;
-        c = (t - s) - y;
-        s = t;
-        acc += s * s;
+    auto add = [&](Index q, double x) {
+        const double y = x - c[q];
+        const double t = s[q] + y;
+        c[q] = (t - s[q]) - y;
+        s[q] = t;
+        acc[q] += t * t;
+    };
+    for (Index j0 = 1; j0 < L; j0 += kBlock) {
+        const Index width = std::min(kBlock, L - j0);
+        bool full = true;
+        Index count[kMaxChains];
+        for (Index q = 0; q < chains; ++q) {
+            count[q] = std::clamp<Index>(len[q] - j0, 0, width);
+            full = full && count[q] == width;
+            if (count[q] == 0) continue;
+            const double* p = u + q * L + j0 - 1;
+            Eigen::Map<const Eigen::VectorXd> a(p, count[q]), b(p + m, count[q]), cc(p + 2 * m, count[q]),
+                d(p + 3 * m, count[q]);
+            Eigen::Map<Eigen::VectorXd>(step[q], count[q]) = d - 3.0 * (cc - b) - a;
+        }
+        if (full && chains == kMaxChains) {
+            for (Index t = 0; t < width; ++t) {
+#if defined(__GNUC__)
+#pragma GCC unroll 8
+#endif
+                for (Index q = 0; q < kMaxChains; ++q) add(q, step[q][t]);
+            }
+        } else if (full) {
+            for (Index t = 0; t < width; ++t)
+                for (Index q = 0; q < chains; ++q) add(q, step[q][t]);
+        } else {
+            for (Index q = 0; q < chains; ++q)
+                for (Index t = 0; t < count[q]; ++t) add(q, step[q][t]);
+        }
     }
-    return acc;
+    double total = 0.0;
+    for (Index q = 0; q < chains; ++q) total += acc[q];
+    return total;
 }
 
 /// Adds to out[g], for the G averaging factors m[g], the sum over i < len of the squared @p Order-th

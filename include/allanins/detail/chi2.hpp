@@ -76,6 +76,13 @@ inline double gamma_p_inverse(double a, double p) {
     double z = t - (2.515517 + 0.802853 * t + 0.010328 * t * t) / (1.0 + 1.432788 * t + 0.189269 * t * t +
                                                                     0.001308 * t * t * t);
     if (p < 0.5) z = -z;
+    // two Newton steps on Phi(z) = p make z good to about 1e-12, so that for large a the Wilson-Hilferty
+    // start is within 1e-6 of the root and one Halley step (cubic convergence) finishes
+    for (int it = 0; it < 2; ++it) {
+        const double phi = 0.5 * std::erfc(-z / std::sqrt(2.0));
+        const double dens = std::exp(-0.5 * z * z) / std::sqrt(2.0 * 3.14159265358979323846);
+        if (dens > 0.0) z -= (phi - p) / dens;
+    }
     double x;
     if (a > 1.0) {
         const double nu = 2.0 * a, h = 2.0 / (9.0 * nu);
@@ -99,7 +106,9 @@ inline double gamma_p_inverse(double a, double p) {
         const double corr = u / (1.0 - 0.5 * std::min(1.0, u * ((a - 1.0) / x - 1.0)));
         double xn = x - corr;
         if (xn <= 0.0) xn = 0.5 * x;
-        if (std::abs(xn - x) <= 1e-15 * x) {
+        // for a > 1, a Halley step from within 1e-6 of the root leaves an error of order 1e-18: done.
+        // Each step costs an incomplete gamma, O(sqrt(a)) terms, which for an EDF of 1e6 is thousands.
+        if (std::abs(xn - x) <= (a > 1.0 ? 1e-6 : 1e-15) * x) {
             x = xn;
             break;
         }
