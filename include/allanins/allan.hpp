@@ -37,6 +37,7 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "allanins/detail/allan_kernels.hpp"
@@ -275,6 +276,86 @@ inline double statistic_value(Statistic st, const PhaseRecord& u, std::int64_t m
 
 }  // namespace detail
 
+namespace detail {
+
+/// A result laid out for its grid (taus, m, n filled, dev to fill) and the work one channel costs.
+struct DeviationPlan {
+    AllanResult result;
+    double work = 0.0;               ///< element operations per channel
+    std::vector<double> sums;        ///< scratch of the overlapping sweep
+};
+
+/// Checks the arguments of deviation() and lays out its result (see deviation() for the errors).
+template <typename Derived>
+DeviationPlan plan_deviation(Statistic s, const Eigen::MatrixBase<Derived>& data, double rate, DataType type,
+                             const TauSpec& taus) {
+    using Scalar = typename Derived::Scalar;
+    static_assert(std::is_floating_point<Scalar>::value, "allanins: data must be float or double");
+    ALLANINS_CHECK(std::isfinite(rate) && rate > 0.0, "the sample rate must be positive and finite, got ", rate,
+                   " Hz");
+    ALLANINS_CHECK(data.cols() >= 1, "the data have no channel (0 columns)");
+    const std::int64_t N = data.rows();
+    const std::int64_t need = min_samples(s, type);
+    ALLANINS_CHECK(N >= need, name(s), " needs at least ", need, " ", data_type_name(type), " samples, got ", N);
+
+    const double tau0 = 1.0 / rate;
+    const std::int64_t nx = type == DataType::phase ? N : N + 1;
+    DeviationPlan plan;
+    AllanResult& r = plan.result;
+    r.statistic = s;
+    r.tau0 = tau0;
+    r.n_phase = nx;
+    r.m = make_grid(taus, tau0, max_averaging_factor(s, nx));
+    const auto M = static_cast<Eigen::Index>(r.m.size());
+
+    for (std::int64_t m : r.m)
+        plan.work += static_cast<double>(s == Statistic::adev || s == Statistic::hdev ? nx / m : nx);
+    ALLANINS_CHECK(plan.work * static_cast<double>(data.cols()) <= 2e12, "the tau grid asks for ", M,
+                   " averaging times over ", nx, " points: about ", plan.work * static_cast<double>(data.cols()),
+                   " operations; use a log-spaced grid (per_decade) instead");
+
+    r.taus.resize(M);
+    r.n.resize(M, data.cols());
+    r.dev.resize(M, data.cols());
+    for (Eigen::Index k = 0; k < M; ++k) {
+        r.taus[k] = static_cast<double>(r.m[static_cast<std::size_t>(k)]) * tau0;
+        r.n.row(k).setConstant(number_of_terms(s, nx, r.m[static_cast<std::size_t>(k)]));
+    }
+    plan.sums.resize(static_cast<std::size_t>(M));
+    return plan;
+}
+
+/// Column @p c of the plan's deviations, from that channel's phase record @p u.
+inline void deviation_from_phase(DeviationPlan& plan, const PhaseRecord& u, Eigen::Index c) {
+    AllanResult& r = plan.result;
+    const Statistic s = r.statistic;
+    const auto M = static_cast<Eigen::Index>(r.m.size());
+    const std::int64_t nx = r.n_phase;
+    if (s == Statistic::oadev || s == Statistic::ohdev) {
+        // all averaging factors in one cache-blocked sweep
+        double* sums = plan.sums.data();
+        if (s == Statistic::oadev)
+            overlapping_sums<2>(u.data(), nx, r.m, sums);
+        else
+            overlapping_sums<3>(u.data(), nx, r.m, sums);
+        const double norm = s == Statistic::oadev ? 2.0 : 6.0;
+        for (Eigen::Index k = 0; k < M; ++k) {
+            const double md = static_cast<double>(r.m[static_cast<std::size_t>(k)]);
+            r.dev(k, c) = std::sqrt(sums[k] / (norm * md * md * static_cast<double>(r.n(k, c))));
+        }
+        return;
+    }
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(dynamic, 1) if (plan.work >= kParallelWork)
+#endif
+    for (Eigen::Index k = 0; k < M; ++k) {
+        const std::int64_t m = r.m[static_cast<std::size_t>(k)];
+        r.dev(k, c) = statistic_value(s, u, m, r.n(k, c), r.tau0);
+    }
+}
+
+}  // namespace detail
+
 /// @brief Evaluates statistic @p s of every column of @p data over the grid @p taus.
 /// @param data   N x C samples (one column per channel; a vector is one channel), float or double.
 /// @param rate   sample rate, Hz (tau0 = 1 / rate s); > 0 and finite.
@@ -288,67 +369,13 @@ inline double statistic_value(Statistic st, const PhaseRecord& u, std::int64_t m
 template <typename Derived>
 AllanResult deviation(Statistic s, const Eigen::MatrixBase<Derived>& data, double rate,
                       DataType type = DataType::rate, const TauSpec& taus = TauSpec::octave()) {
-    using Scalar = typename Derived::Scalar;
-    static_assert(std::is_floating_point<Scalar>::value, "allanins: data must be float or double");
-    ALLANINS_CHECK(std::isfinite(rate) && rate > 0.0, "the sample rate must be positive and finite, got ", rate,
-                   " Hz");
-    ALLANINS_CHECK(data.cols() >= 1, "the data have no channel (0 columns)");
-    const std::int64_t N = data.rows();
-    const std::int64_t need = detail::min_samples(s, type);
-    ALLANINS_CHECK(N >= need, name(s), " needs at least ", need, " ", detail::data_type_name(type),
-                   " samples, got ", N);
-
-    const double tau0 = 1.0 / rate;
-    const std::int64_t nx = type == DataType::phase ? N : N + 1;
-    AllanResult r;
-    r.statistic = s;
-    r.tau0 = tau0;
-    r.n_phase = nx;
-    r.m = make_grid(taus, tau0, max_averaging_factor(s, nx));
-    const auto M = static_cast<Eigen::Index>(r.m.size());
-
-    double work = 0.0;
-    for (std::int64_t m : r.m) work += static_cast<double>(s == Statistic::adev || s == Statistic::hdev ? nx / m : nx);
-    ALLANINS_CHECK(work * static_cast<double>(data.cols()) <= 2e12, "the tau grid asks for ", M,
-                   " averaging times over ", nx, " points: about ", work * static_cast<double>(data.cols()),
-                   " operations; use a log-spaced grid (per_decade) instead");
-
-    r.taus.resize(M);
-    r.n.resize(M, data.cols());
-    r.dev.resize(M, data.cols());
-    for (Eigen::Index k = 0; k < M; ++k) {
-        r.taus[k] = static_cast<double>(r.m[static_cast<std::size_t>(k)]) * tau0;
-        r.n.row(k).setConstant(number_of_terms(s, nx, r.m[static_cast<std::size_t>(k)]));
-    }
-
+    detail::DeviationPlan plan = detail::plan_deviation(s, data, rate, type, taus);
     detail::PhaseRecord u;
-    std::vector<double> sums(static_cast<std::size_t>(M));
     for (Eigen::Index c = 0; c < data.cols(); ++c) {
         detail::to_phase(data, c, type, rate, u);
-        if (s == Statistic::oadev || s == Statistic::ohdev) {
-            // all averaging factors in one cache-blocked sweep
-            const int order = s == Statistic::oadev ? 2 : 3;
-            if (order == 2)
-                detail::overlapping_sums<2>(u.data(), nx, r.m, sums.data());
-            else
-                detail::overlapping_sums<3>(u.data(), nx, r.m, sums.data());
-            const double norm = order == 2 ? 2.0 : 6.0;
-            for (Eigen::Index k = 0; k < M; ++k) {
-                const double md = static_cast<double>(r.m[static_cast<std::size_t>(k)]);
-                r.dev(k, c) = std::sqrt(sums[static_cast<std::size_t>(k)] /
-                                        (norm * md * md * static_cast<double>(r.n(k, c))));
-            }
-            continue;
-        }
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(dynamic, 1) if (work >= detail::kParallelWork)
-#endif
-        for (Eigen::Index k = 0; k < M; ++k) {
-            const std::int64_t m = r.m[static_cast<std::size_t>(k)];
-            r.dev(k, c) = detail::statistic_value(s, u, m, r.n(k, c), tau0);
-        }
+        detail::deviation_from_phase(plan, u, c);
     }
-    return r;
+    return std::move(plan.result);
 }
 
 /// Overlapping Allan deviation (NIST SP 1065 eq. 11). See deviation().

@@ -40,6 +40,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "allanins/allan.hpp"
@@ -259,6 +260,37 @@ inline ConfidenceResult confidence(const AllanResult& r, const Eigen::Ref<const 
     return out;
 }
 
+namespace detail {
+
+/// The noise type at every tau of column @p c of @p r, from that channel's phase record @p u, into
+/// column @p c of @p alpha. Where the data are too short for any method, the previous tau's type is used.
+inline void identify_from_phase(const AllanResult& r, const PhaseRecord& u, Eigen::Index c, Eigen::MatrixXi& alpha) {
+    const Eigen::Index M = r.dev.rows();
+    // at most kAcfMaxPoints decimated points per tau, read with a stride of m (often a cache miss
+    // each) and worked over several times: about 25 ns a point, 100 of kParallelWork's units. On
+    // two threads when the taus together read enough of them.
+    double work = 0.0;
+    for (Eigen::Index k = 0; k < M; ++k)
+        work += 100.0 * static_cast<double>(std::min<std::int64_t>(r.n_phase / r.m[static_cast<std::size_t>(k)] + 1,
+                                                                  static_cast<std::int64_t>(kAcfMaxPoints)));
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(dynamic, 1) if (work >= kParallelWork)
+#endif
+    for (Eigen::Index k = 0; k < M; ++k) {
+        const std::int64_t m = r.m[static_cast<std::size_t>(k)];
+        // -100 marks "too short": resolved below from the previous tau
+        const double hint = r.statistic == Statistic::oadev ? r.dev(k, c) * r.dev(k, c) : -1.0;
+        alpha(k, c) = identify_noise(u, m, r.statistic, -100, hint);
+    }
+    int prev = 0;
+    for (Eigen::Index k = 0; k < M; ++k) {
+        if (alpha(k, c) < min_alpha(r.statistic)) alpha(k, c) = prev;
+        prev = alpha(k, c);
+    }
+}
+
+}  // namespace detail
+
 /// @brief Noise identification, EDF and chi-squared interval at every point of @p r, from the data
 /// that produced it.
 /// @param r    a result of deviation() on @p data
@@ -283,29 +315,38 @@ ConfidenceResult confidence(const AllanResult& r, const Eigen::MatrixBase<Derive
     const double rate = 1.0 / r.tau0;
     for (Eigen::Index c = 0; c < C; ++c) {
         detail::to_phase(data, c, type, rate, u);
-        // at most kAcfMaxPoints decimated points per tau, read with a stride of m (often a cache miss
-        // each) and worked over several times: about 25 ns a point, 100 of kParallelWork's units. On
-        // two threads when the taus together read enough of them.
-        double work = 0.0;
-        for (Eigen::Index k = 0; k < M; ++k)
-            work += 100.0 * static_cast<double>(std::min<std::int64_t>(r.n_phase / r.m[static_cast<std::size_t>(k)] + 1,
-                                                                      static_cast<std::int64_t>(detail::kAcfMaxPoints)));
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(dynamic, 1) if (work >= detail::kParallelWork)
-#endif
-        for (Eigen::Index k = 0; k < M; ++k) {
-            const std::int64_t m = r.m[static_cast<std::size_t>(k)];
-            // -100 marks "too short": resolved below from the previous tau
-            const double hint = r.statistic == Statistic::oadev ? r.dev(k, c) * r.dev(k, c) : -1.0;
-            alpha(k, c) = identify_noise(u, m, r.statistic, -100, hint);
-        }
-        int prev = 0;
-        for (Eigen::Index k = 0; k < M; ++k) {
-            if (alpha(k, c) < min_alpha(r.statistic)) alpha(k, c) = prev;
-            prev = alpha(k, c);
-        }
+        detail::identify_from_phase(r, u, c, alpha);
     }
     return confidence(r, alpha, cl);
+}
+
+/// A statistic and its intervals together.
+struct DeviationWithConfidence {
+    AllanResult result;
+    ConfidenceResult confidence;
+};
+
+/// @brief deviation() and confidence() in one pass over the data: each channel is converted to phase
+/// once, for the statistic and for the noise identification. The same results as the two calls.
+/// @throws invalid_argument for what deviation() refuses, or a confidence level outside (0, 1).
+template <typename Derived>
+DeviationWithConfidence deviation_with_confidence(Statistic s, const Eigen::MatrixBase<Derived>& data, double rate,
+                                                  DataType type = DataType::rate,
+                                                  const TauSpec& taus = TauSpec::octave(), double cl = 0.683) {
+    ALLANINS_CHECK(cl > 0.0 && cl < 1.0, "the confidence level must be in (0, 1), got ", cl);
+    detail::DeviationPlan plan = detail::plan_deviation(s, data, rate, type, taus);
+    const AllanResult& r = plan.result;
+    Eigen::MatrixXi alpha(r.dev.rows(), r.dev.cols());
+    detail::PhaseRecord u;
+    for (Eigen::Index c = 0; c < data.cols(); ++c) {
+        detail::to_phase(data, c, type, rate, u);
+        detail::deviation_from_phase(plan, u, c);
+        detail::identify_from_phase(r, u, c, alpha);
+    }
+    DeviationWithConfidence out;
+    out.confidence = confidence(r, alpha, cl);
+    out.result = std::move(plan.result);
+    return out;
 }
 
 }  // namespace allanins

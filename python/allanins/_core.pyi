@@ -8,7 +8,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'N_from_psd', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'confidence', 'deviation', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'max_averaging_factor', 'monte_carlo', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'synthesize', 'welch_psd']
+__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'N_from_psd', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'confidence', 'deviation', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'max_averaging_factor', 'monte_carlo', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'synthesize', 'welch_psd']
 class InvalidArgument(ValueError):
     pass
 class ScaleFactorInput:
@@ -359,6 +359,22 @@ def deviation(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.
     deviation(statistic, data, rate, data_type, grid, points, taus) -> (taus, m, dev, n, tau0, n_phase)
     
     Low-level entry point; use allanins.oadev() and friends. data is a C-ordered N x C array.
+    """
+@typing.overload
+def deviation_with_confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+    """
+    deviation_with_confidence(statistic, data, rate, data_type, grid, points, taus, cl)
+        -> (taus, m, dev, n, tau0, n_phase, edf, dev_lo, dev_hi, alpha)
+    
+    deviation() and confidence() in one pass over the data; use allanins.oadev() and friends.
+    """
+@typing.overload
+def deviation_with_confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+    """
+    deviation_with_confidence(statistic, data, rate, data_type, grid, points, taus, cl)
+        -> (taus, m, dev, n, tau0, n_phase, edf, dev_lo, dev_hi, alpha)
+    
+    deviation() and confidence() in one pass over the data; use allanins.oadev() and friends.
     """
 def edf(statistic: str, alpha: typing.SupportsInt | typing.SupportsIndex, m: typing.SupportsInt | typing.SupportsIndex, n_phase: typing.SupportsInt | typing.SupportsIndex) -> float:
     """

@@ -130,16 +130,17 @@ def deviation(statistic: str, data, rate: float = 1.0, data_type: str = "rate",
         raise ValueError(f"data_type must be 'rate', 'increment' or 'phase', got {data_type!r}")
     arr, one_d = _as_data(data)
     grid, points, tau_list = _grid_args(taus)
-    t, m, dev, n, _tau0, n_phase = _core.deviation(statistic, arr, float(rate), _DATA_TYPES[data_type], grid,
-                                                   points, tau_list)
-    m = np.asarray(m, dtype=np.int64)
     ci = {}
-    if confidence is not None:
-        edf, lo, hi, alpha = _core.confidence(statistic, arr, float(rate), _DATA_TYPES[data_type], m.tolist(), dev,
-                                              float(confidence))
+    if confidence is None:
+        t, m, dev, n, _tau0, n_phase = _core.deviation(statistic, arr, float(rate), _DATA_TYPES[data_type], grid,
+                                                       points, tau_list)
+    else:  # one conversion to phase per channel serves the statistic and the noise identification
+        t, m, dev, n, _tau0, n_phase, edf, lo, hi, alpha = _core.deviation_with_confidence(
+            statistic, arr, float(rate), _DATA_TYPES[data_type], grid, points, tau_list, float(confidence))
         ci = dict(edf=edf, dev_lo=lo, dev_hi=hi, alpha=alpha, confidence=float(confidence))
-        if one_d:
-            ci.update(edf=edf[:, 0], dev_lo=lo[:, 0], dev_hi=hi[:, 0], alpha=alpha[:, 0])
+    m = np.asarray(m, dtype=np.int64)
+    if ci and one_d:
+        ci.update(edf=edf[:, 0], dev_lo=lo[:, 0], dev_hi=hi[:, 0], alpha=alpha[:, 0])
     if one_d:
         dev, n = dev[:, 0], n[:, 0]
     return AllanResult(statistic=statistic, taus=t, dev=dev, n=n, m=m, rate=float(rate),

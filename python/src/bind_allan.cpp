@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "allanins/allan.hpp"
+#include "allanins/confidence.hpp"
 #include "bind_common.hpp"
 
 namespace py = pybind11;
@@ -36,6 +37,21 @@ py::tuple run(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>
     return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase);
 }
 
+template <typename Scalar>
+py::tuple run_with_confidence(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate,
+                              const std::string& data_type, const std::string& grid, int points,
+                              const std::vector<double>& taus, double cl) {
+    DeviationWithConfidence out;
+    {
+        py::gil_scoped_release release;
+        out = deviation_with_confidence(parse_statistic(stat), data, rate, parse_data_type(data_type),
+                                        parse_grid(grid, points, taus), cl);
+    }
+    const AllanResult& r = out.result;
+    const ConfidenceResult& ci = out.confidence;
+    return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase, ci.edf, ci.dev_lo, ci.dev_hi, ci.alpha);
+}
+
 }  // namespace
 
 void bind_allan(py::module_& m) {
@@ -46,6 +62,14 @@ void bind_allan(py::module_& m) {
           py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), doc);
     m.def("deviation", &run<float>, py::arg("statistic"), py::arg("data").noconvert(), py::arg("rate"),
           py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), doc);
+    const char* cdoc =
+        "deviation_with_confidence(statistic, data, rate, data_type, grid, points, taus, cl)\n"
+        "    -> (taus, m, dev, n, tau0, n_phase, edf, dev_lo, dev_hi, alpha)\n\n"
+        "deviation() and confidence() in one pass over the data; use allanins.oadev() and friends.";
+    m.def("deviation_with_confidence", &run_with_confidence<double>, py::arg("statistic"), py::arg("data").noconvert(),
+          py::arg("rate"), py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl"), cdoc);
+    m.def("deviation_with_confidence", &run_with_confidence<float>, py::arg("statistic"), py::arg("data").noconvert(),
+          py::arg("rate"), py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl"), cdoc);
     m.def(
         "max_averaging_factor",
         [](const std::string& stat, std::int64_t n_phase) { return max_averaging_factor(parse_statistic(stat), n_phase); },

@@ -215,3 +215,34 @@ TEST(Confidence, KnownAlphaAndShapeChecks) {
 }
 
 }  // namespace
+
+TEST(DeviationWithConfidence, SameAsTheTwoCalls) {
+    std::mt19937_64 gen(31);
+    std::normal_distribution<double> g;
+    Eigen::MatrixXd y(20'000, 2);
+    double walk = 0.0;
+    for (Eigen::Index i = 0; i < y.rows(); ++i) {
+        walk += 0.05 * g(gen);
+        y.row(i) << 9.8 + g(gen), walk + 0.1 * g(gen);
+    }
+    for (auto s : {allanins::Statistic::adev, allanins::Statistic::oadev, allanins::Statistic::mdev,
+                   allanins::Statistic::tdev, allanins::Statistic::hdev, allanins::Statistic::ohdev})
+        for (auto type : {allanins::DataType::rate, allanins::DataType::phase}) {
+            const auto taus = allanins::TauSpec::per_decade(7);
+            const auto r = allanins::deviation(s, y, 50.0, type, taus);
+            const auto ci = allanins::confidence(r, y, type, 0.9);
+            const auto both = allanins::deviation_with_confidence(s, y, 50.0, type, taus, 0.9);
+            ASSERT_EQ(both.result.m, r.m);
+            EXPECT_EQ(both.result.n, r.n);
+            EXPECT_EQ(both.result.dev, r.dev);
+            EXPECT_EQ(both.confidence.alpha, ci.alpha);
+            EXPECT_EQ(both.confidence.edf, ci.edf);
+            EXPECT_EQ(both.confidence.dev_lo, ci.dev_lo);
+            EXPECT_EQ(both.confidence.dev_hi, ci.dev_hi);
+            EXPECT_EQ(both.confidence.confidence, 0.9);
+        }
+    EXPECT_THROW(allanins::deviation_with_confidence(allanins::Statistic::oadev, y, 50.0, allanins::DataType::rate,
+                                                     allanins::TauSpec::octave(), 1.0),
+                 allanins::invalid_argument);
+    EXPECT_THROW(allanins::deviation_with_confidence(allanins::Statistic::oadev, y, -1.0), allanins::invalid_argument);
+}

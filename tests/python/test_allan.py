@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import allanins
+from allanins import _core
 
 STATS = ["adev", "oadev", "mdev", "tdev", "hdev", "ohdev"]
 
@@ -137,3 +138,17 @@ def test_bad_input_names_the_problem(kwargs, exc, words):
     with pytest.raises(exc, match=None) as info:
         allanins.oadev(**kwargs)
     assert words in str(info.value)
+
+
+def test_default_call_equals_deviation_then_confidence():
+    # oadev(..., confidence=cl) converts each channel to phase once for both jobs; the separate
+    # low-level calls give the same numbers
+    y = np.random.default_rng(5).standard_normal((30_000, 3)) + np.array([9.8, 0.0, -1.0])
+    r = allanins.oadev(y, rate=50.0, taus=9, confidence=0.9)
+    t, m, dev, n, _, _ = _core.deviation("oadev", np.ascontiguousarray(y), 50.0, "rate", "per_decade", 9, [])
+    edf, lo, hi, alpha = _core.confidence("oadev", np.ascontiguousarray(y), 50.0, "rate", list(m), dev, 0.9)
+    np.testing.assert_array_equal(r.dev, dev)
+    np.testing.assert_array_equal(r.edf, edf)
+    np.testing.assert_array_equal(r.dev_lo, lo)
+    np.testing.assert_array_equal(r.dev_hi, hi)
+    np.testing.assert_array_equal(r.alpha, alpha)
