@@ -152,22 +152,15 @@ template <typename Scalar>
 void integrate(const Scalar* x, Eigen::Index N, Eigen::Index c, double scale, double* u) {
     u[0] = 0.0;
     constexpr Eigen::Index kLanes = 8, kParts = 2 * kLanes;
-    if (N < 64 * kParts) {
-        double mean = sum_minus(x, N, 0.0);
-        if (!std::isfinite(mean)) throw_first_non_finite(x, N, c);
-        mean /= static_cast<double>(N);
-        double s = 0.0, k = 0.0;
-        for (Eigen::Index i = 0; i < N; ++i) u[i + 1] = kahan_add(s, k, (static_cast<double>(x[i]) - mean) * scale);
-        return;
-    }
-    // The record is cut into kParts parts of L samples (the last may be shorter); the parts are the
-    // same whatever the thread count, and so is the result.
+    // The record is cut into kParts parts of L samples (the last may be shorter), or kept whole when
+    // short; the parts are the same whatever the thread count, and so is the result.
     // 1. The mean: the parts' sums of (x - x[0]), so that a large constant cancels exactly.
     // 2. Each part's own compensated running sum of (x - mean) * scale, from zero. Eight parts advance
     //    together: eight independent chains hide the latency of the dependent additions.
     // 3. Each part's start, the compensated sum of the totals of the parts before it, is added to it.
     //    Taking the totals from step 2 itself (not from a separate sum) leaves no step at the joins.
-    const Eigen::Index L = (N + kParts - 1) / kParts;
+    const Eigen::Index parts = N < 64 * kParts ? 1 : kParts;
+    const Eigen::Index L = (N + parts - 1) / parts;
     auto length = [L, N](Eigen::Index k) { return std::min(N, (k + 1) * L) - k * L; };
     const double ref = static_cast<double>(x[0]);
     double part_sum[kParts], total[kParts], total_c[kParts];
@@ -175,14 +168,19 @@ void integrate(const Scalar* x, Eigen::Index N, Eigen::Index c, double scale, do
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) if (threads)
 #endif
-    for (Eigen::Index k = 0; k < kParts; ++k) part_sum[k] = sum_minus(x + k * L, length(k), ref);
+    for (Eigen::Index k = 0; k < parts; ++k) part_sum[k] = sum_minus(x + k * L, length(k), ref);
     double sum = 0.0, sum_c = 0.0;
-    for (Eigen::Index k = 0; k < kParts; ++k) {
+    for (Eigen::Index k = 0; k < parts; ++k) {
         if (!std::isfinite(part_sum[k])) throw_first_non_finite(x, N, c);
         kahan_add(sum, sum_c, part_sum[k]);
     }
     const double mean = ref + sum / static_cast<double>(N);
     if (!std::isfinite(mean)) throw_first_non_finite(x, N, c);
+    if (parts == 1) {
+        double s = 0.0, k = 0.0;
+        for (Eigen::Index i = 0; i < N; ++i) u[i + 1] = kahan_add(s, k, (static_cast<double>(x[i]) - mean) * scale);
+        return;
+    }
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) if (threads)
 #endif

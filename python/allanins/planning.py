@@ -45,6 +45,10 @@ def _positive(name: str, value, allow_zero: bool = False) -> float:
     return v
 
 
+def _coefficients(N, B, K, rate) -> tuple[float, float, float, float]:
+    return _positive("N", N), _positive("B", B), _positive("K", K, allow_zero=True), _positive("rate", rate)
+
+
 def _bins(n_bins: int) -> tuple[np.ndarray, np.ndarray]:
     """Bin indices k (as float) and how many bins each stands for, covering k = 1 .. n_bins."""
     exact = np.arange(1, min(n_bins, _EXACT_BINS) + 1, dtype=float)
@@ -109,10 +113,8 @@ def bias_instability_precision(N: float, B: float, *, rate: float, duration: flo
         A coefficient, rate or duration that is not a positive finite number; a record with fewer
         than 2 spectral bins.
     """
-    N, B = _positive("N", N), _positive("B", B)
-    K = _positive("K", K, allow_zero=True)
-    rate, duration = _positive("rate", rate), _positive("duration", duration)
-    return _sd_log_b(N, B, K, rate, duration)
+    N, B, K, rate = _coefficients(N, B, K, rate)
+    return _sd_log_b(N, B, K, rate, _positive("duration", duration))
 
 
 def bias_instability_record_length(N: float, B: float, *, rate: float, precision: float = 0.25,
@@ -124,9 +126,8 @@ def bias_instability_record_length(N: float, B: float, *, rate: float, precision
     it takes its share of the long-tau information and the record must be longer; when no record under
     1e10 s reaches the precision, ValueError says so.
     """
-    N, B = _positive("N", N), _positive("B", B)
-    K = _positive("K", K, allow_zero=True)
-    rate, precision = _positive("rate", rate), _positive("precision", precision)
+    N, B, K, rate = _coefficients(N, B, K, rate)
+    precision = _positive("precision", precision)
     if precision >= 1.0:
         raise ValueError(f"precision is a relative standard deviation below 1, got {precision!r}")
     lo = 4.0 / rate  # at least 2 bins
