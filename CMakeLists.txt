@@ -16,19 +16,27 @@ option(ALLANINS_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(ALLANINS_BUILD_PYTHON "Build the Python extension module (set by scikit-build-core)" OFF)
 option(ALLANINS_WITH_FFTW "Build allanins::spectral (PSD and noise synthesis, needs FFTW3, GPL)" ON)
 option(ALLANINS_NATIVE "Compile the project's own programs for this machine's CPU (-march=native)" OFF)
-option(ALLANINS_OPENMP "Use OpenMP threads in the project's own programs" ON)
+option(ALLANINS_OPENMP "Use OpenMP threads in the compiled core and the project's own programs" ON)
 option(ALLANINS_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# ---- header-only core: Allan statistics, noise fit, RK4, SINS error model (Eigen only) ----
-add_library(allanins INTERFACE)
-add_library(allanins::allanins ALIAS allanins)
-target_include_directories(allanins INTERFACE
+option(ALLANINS_HEADER_ONLY
+       "allanins::allanins as headers only (defines ALLANINS_HEADER_ONLY; nothing is compiled or installed but headers)" OFF)
+
+# ---- the core: Allan statistics, noise fit, RK4, SINS error model (Eigen only) ----
+# Two forms, as fmt and spdlog offer them (see include/allanins/config.hpp):
+#  - allanins::header_only: every definition in the headers (ALLANINS_HEADER_ONLY), always available;
+#  - allanins::allanins: the compiled library (src/), unless ALLANINS_HEADER_ONLY=ON makes it the first.
+add_library(allanins_header_only INTERFACE)
+add_library(allanins::header_only ALIAS allanins_header_only)
+target_include_directories(allanins_header_only INTERFACE
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(allanins INTERFACE Eigen3::Eigen)
-target_compile_features(allanins INTERFACE cxx_std_17)
+target_link_libraries(allanins_header_only INTERFACE Eigen3::Eigen)
+target_compile_features(allanins_header_only INTERFACE cxx_std_17)
+target_compile_definitions(allanins_header_only INTERFACE ALLANINS_HEADER_ONLY)
+set_target_properties(allanins_header_only PROPERTIES EXPORT_NAME header_only)
 
 # Flags for the programs this project builds itself (tests, benches, Python module); never exported.
 add_library(allanins_build_flags INTERFACE)
@@ -48,10 +56,8 @@ if(ALLANINS_OPENMP)
     endif()
 endif()
 
-# ---- compiled spectral part: PSD and noise synthesis (FFTW3) ----
-if(ALLANINS_WITH_FFTW AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/CMakeLists.txt")
-    add_subdirectory(src)
-endif()
+# ---- the compiled core (unless ALLANINS_HEADER_ONLY) and the spectral part (FFTW3) ----
+add_subdirectory(src)
 
 if(ALLANINS_BUILD_TESTS)
     enable_testing()
@@ -68,7 +74,10 @@ endif()
 
 # ---- install and the exported package ----
 if(ALLANINS_INSTALL)
-    install(TARGETS allanins EXPORT allaninsTargets)
+    install(TARGETS allanins allanins_header_only EXPORT allaninsTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     install(DIRECTORY include/allanins DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
     install(EXPORT allaninsTargets NAMESPACE allanins::
             DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/allanins)

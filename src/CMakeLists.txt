@@ -1,3 +1,54 @@
+# allanins::allanins, the compiled core: the non-template functions of the headers (the fit, the
+# confidence machinery, the Allan sweeps) and the explicit instantiations of the heavy templates for
+# double and float (the error model's kernels and classes). The headers declare them, so a user's
+# translation unit does not compile them again (include/allanins/config.hpp).
+#
+# Compiled with the project's flags (allanins_build_flags: warnings, OpenMP, and -march=native only when
+# ALLANINS_NATIVE=ON). The Allan kernels pick AVX2 / AVX-512 at run time, so the portable default loses
+# no speed there. A program must use the same Eigen alignment as the library (the same vector flags):
+# config.hpp turns a mismatch into a link error.
+if(ALLANINS_HEADER_ONLY)
+    add_library(allanins INTERFACE)
+    target_link_libraries(allanins INTERFACE allanins_header_only)
+else()
+    add_library(allanins STATIC
+        abi.cpp
+        allan.cpp
+        confidence.cpp
+        noise_fit.cpp
+        error_model_double.cpp
+        error_model_float.cpp)
+    target_include_directories(allanins PUBLIC
+        $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(allanins PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:allanins_build_flags>)
+    target_compile_features(allanins PUBLIC cxx_std_17)
+    set_target_properties(allanins PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME allanins)
+    # A library built for this CPU (ALLANINS_NATIVE=ON) has this CPU's Eigen alignment: its users compile
+    # for the same CPU, or they could not link (config.hpp).
+    if(ALLANINS_NATIVE)
+        target_compile_options(allanins PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+    endif()
+    # GCC 12's -Warray-bounds misreads Eigen's fixed-size packet loads in these instantiations (a known
+    # false positive of that release, inside Eigen; the sanitizer pass checks the accesses for real).
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+        set_source_files_properties(error_model_double.cpp error_model_float.cpp
+                                    PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+        # and its -Wuse-after-free the free of an Eigen matrix at the end of a function (same release)
+        set_source_files_properties(noise_fit.cpp PROPERTIES COMPILE_OPTIONS -Wno-use-after-free)
+    endif()
+    # the installed static library needs the OpenMP runtime at link time (not its compile flags)
+    if(ALLANINS_OPENMP AND OpenMP_CXX_FOUND)
+        target_link_libraries(allanins INTERFACE $<INSTALL_INTERFACE:$<LINK_ONLY:OpenMP::OpenMP_CXX>>)
+        set(ALLANINS_LINKS_OPENMP ON PARENT_SCOPE)
+    endif()
+endif()
+add_library(allanins::allanins ALIAS allanins)
+
+if(NOT ALLANINS_WITH_FFTW)
+    return()
+endif()
+
 # allanins::spectral: the compiled part (noise synthesis, Welch PSD) over FFTW3.
 # FFTW is GPL; the target is optional (ALLANINS_WITH_FFTW) and the header-only core never needs it.
 #

@@ -40,7 +40,8 @@
 #include <utility>
 #include <vector>
 
-#include "allanins/detail/allan_kernels.hpp"
+#include "allanins/config.hpp"
+#include "allanins/detail/parallel.hpp"
 #include "allanins/detail/phase_record.hpp"
 #include "allanins/errors.hpp"
 #include "allanins/tau_grid.hpp"
@@ -217,6 +218,12 @@ void integrate(const Scalar* x, Eigen::Index N, Eigen::Index c, double scale, do
     for (Eigen::Index k = 1; k < kParts; ++k) Eigen::Map<Eigen::ArrayXd>(u + 1 + k * L, length(k)) += start[k];
 }
 
+/// Overlapping Allan sum: sum_{i<n} (u[i+2m] - 2u[i+m] + u[i])^2 over the n terms at @p u (the kernel
+/// of detail/allan_kernels.hpp, behind a compiled boundary).
+double overlapping_allan_sum(const double* u, Eigen::Index n, Eigen::Index m);
+/// Modified Allan sum over the @p nx phase points at @p u (detail/allan_kernels.hpp, sum_sq_mod).
+double modified_allan_sum(const double* u, Eigen::Index nx, Eigen::Index m);
+
 /// Writes the normalised phase record of channel @p c into @p u (see the file's design note).
 /// Rate and increment input: the mean is removed and the samples integrated in two passes over the
 /// input (integrate()); input that is not contiguous is first gathered into u. Phase input: one pass.
@@ -253,24 +260,8 @@ void to_phase(const Eigen::MatrixBase<Derived>& data, Eigen::Index c, DataType t
     integrate(v.data(), N, c, scale, u.data());
 }
 
-inline double statistic_value(Statistic st, const PhaseRecord& u, std::int64_t m, std::int64_t n,
-                              double tau0) {
-    const double* p = u.data();
-    const auto nx = static_cast<Eigen::Index>(u.size());
-    const double md = static_cast<double>(m), nd = static_cast<double>(n);
-    switch (st) {
-        case Statistic::oadev: return std::sqrt(sum_sq_diff2(p, n, m, 1) / (2.0 * md * md * nd));
-        case Statistic::adev: return std::sqrt(sum_sq_diff2(p, n, m, m) / (2.0 * md * md * nd));
-        case Statistic::ohdev: return std::sqrt(sum_sq_diff3(p, n, m, 1) / (6.0 * md * md * nd));
-        case Statistic::hdev: return std::sqrt(sum_sq_diff3(p, n, m, m) / (6.0 * md * md * nd));
-        case Statistic::mdev:
-        case Statistic::tdev: {
-            const double mod = std::sqrt(sum_sq_mod(p, nx, m) / (2.0 * md * md * md * md * nd));
-            return st == Statistic::mdev ? mod : md * tau0 / std::sqrt(3.0) * mod;
-        }
-    }
-    return std::numeric_limits<double>::quiet_NaN();
-}
+double statistic_value(Statistic st, const PhaseRecord& u, std::int64_t m, std::int64_t n,
+                              double tau0);
 
 }  // namespace detail
 
@@ -324,33 +315,7 @@ DeviationPlan plan_deviation(Statistic s, const Eigen::MatrixBase<Derived>& data
 }
 
 /// Column @p c of the plan's deviations, from that channel's phase record @p u.
-inline void deviation_from_phase(DeviationPlan& plan, const PhaseRecord& u, Eigen::Index c) {
-    AllanResult& r = plan.result;
-    const Statistic s = r.statistic;
-    const auto M = static_cast<Eigen::Index>(r.m.size());
-    const std::int64_t nx = r.n_phase;
-    if (s == Statistic::oadev || s == Statistic::ohdev) {
-        // all averaging factors in one cache-blocked sweep
-        double* sums = plan.sums.data();
-        if (s == Statistic::oadev)
-            overlapping_sums<2>(u.data(), nx, r.m, sums);
-        else
-            overlapping_sums<3>(u.data(), nx, r.m, sums);
-        const double norm = s == Statistic::oadev ? 2.0 : 6.0;
-        for (Eigen::Index k = 0; k < M; ++k) {
-            const double md = static_cast<double>(r.m[static_cast<std::size_t>(k)]);
-            r.dev(k, c) = std::sqrt(sums[k] / (norm * md * md * static_cast<double>(r.n(k, c))));
-        }
-        return;
-    }
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(dynamic, 1) if (plan.work >= kParallelWork)
-#endif
-    for (Eigen::Index k = 0; k < M; ++k) {
-        const std::int64_t m = r.m[static_cast<std::size_t>(k)];
-        r.dev(k, c) = statistic_value(s, u, m, r.n(k, c), r.tau0);
-    }
-}
+void deviation_from_phase(DeviationPlan& plan, const PhaseRecord& u, Eigen::Index c);
 
 }  // namespace detail
 
@@ -414,3 +379,23 @@ AllanResult ohdev(const Eigen::MatrixBase<Derived>& data, double rate, DataType 
 }
 
 }  // namespace allanins
+
+/// The data types whose Allan entry points are compiled into liballanins (src/allan.cpp); others
+/// (a Map, a block, a Ref) compile in the caller's translation unit, over the compiled sweeps.
+#define ALLANINS_FOR_EACH_DATA_TYPE(F, X) \
+    F(X, Eigen::MatrixXd) F(X, Eigen::MatrixXf) F(X, Eigen::VectorXd) F(X, Eigen::VectorXf)
+#define ALLANINS_ALLAN_INSTANCE(X, D)                                                                       \
+    X AllanResult deviation<D>(Statistic, const Eigen::MatrixBase<D>&, double, DataType, const TauSpec&);
+#if !defined(ALLANINS_HEADER_ONLY)
+namespace allanins {
+namespace detail {
+extern template void integrate<double>(const double*, Eigen::Index, Eigen::Index, double, double*);
+extern template void integrate<float>(const float*, Eigen::Index, Eigen::Index, double, double*);
+}  // namespace detail
+ALLANINS_FOR_EACH_DATA_TYPE(ALLANINS_ALLAN_INSTANCE, extern template)
+}  // namespace allanins
+#endif
+
+#if defined(ALLANINS_HEADER_ONLY)
+#include "allanins/impl/allan-inl.hpp"
+#endif

@@ -1,9 +1,11 @@
 #pragma once
 /// @file
-/// @brief Umbrella header of the header-only core (Eigen only). The compiled spectral part has its own
-/// header, allanins/spectral.hpp, and target, allanins::spectral.
+/// @brief Umbrella header of the core (Eigen only): the compiled library allanins::allanins, or the
+/// header-only form with ALLANINS_HEADER_ONLY (allanins/config.hpp). The FFTW part has its own header,
+/// allanins/spectral.hpp, and target, allanins::spectral.
 
 #include "allanins/allan.hpp"
+#include "allanins/config.hpp"
 #include "allanins/confidence.hpp"
 #include "allanins/error_dynamics.hpp"
 #include "allanins/error_model.hpp"

@@ -33,7 +33,6 @@
 /// - Cost: O(Nx) per channel for the whole octave grid (the identification at m works on every m-th
 ///   phase point); the few B1 points cost one O(Nx) pass each.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -44,8 +43,7 @@
 #include <vector>
 
 #include "allanins/allan.hpp"
-#include "allanins/detail/chi2.hpp"
-#include "allanins/detail/edf.hpp"
+#include "allanins/config.hpp"
 #include "allanins/errors.hpp"
 
 namespace allanins {
@@ -68,28 +66,12 @@ inline int min_alpha(Statistic s) { return 2 - 2 * difference_order(s); }
 /// @brief Greenhall-Riley equivalent degrees of freedom of statistic @p s at averaging factor @p m for
 /// @p n_phase phase points and noise type @p alpha.
 /// @throws invalid_argument for alpha outside [min_alpha(s), 2] or m without a term.
-inline double edf(Statistic s, int alpha, std::int64_t m, std::int64_t n_phase) {
-    ALLANINS_CHECK(alpha <= 2 && alpha >= min_alpha(s), "noise exponent alpha = ", alpha, " is outside [",
-                   min_alpha(s), ", 2] for ", name(s));
-    ALLANINS_CHECK(m >= 1 && number_of_terms(s, n_phase, m) >= 1, "averaging factor m = ", m,
-                   " has no term for ", n_phase, " phase points (", name(s), ")");
-    const bool overlapping = s == Statistic::oadev || s == Statistic::mdev || s == Statistic::tdev ||
-                             s == Statistic::ohdev;
-    const bool modified = s == Statistic::mdev || s == Statistic::tdev;
-    const double v = detail::edf_greenhall(alpha, difference_order(s), m, n_phase, overlapping, modified);
-    ALLANINS_ASSERT(std::isfinite(v) && v > 0.0);
-    return v;
-}
+double edf(Statistic s, int alpha, std::int64_t m, std::int64_t n_phase);
 
 /// @brief Two-sided chi-squared interval [lo, hi] of a deviation @p dev with @p edf degrees of freedom at
 /// confidence @p cl (NIST SP 1065 eq. 44).
 /// @throws invalid_argument for cl outside (0, 1) or edf not positive.
-inline void chi2_interval(double dev, double edf, double cl, double& lo, double& hi) {
-    ALLANINS_CHECK(cl > 0.0 && cl < 1.0, "the confidence level must be in (0, 1), got ", cl);
-    ALLANINS_CHECK(edf > 0.0 && std::isfinite(edf), "the degrees of freedom must be positive, got ", edf);
-    lo = dev * std::sqrt(edf / detail::chi2_quantile(0.5 * (1.0 + cl), edf));
-    hi = dev * std::sqrt(edf / detail::chi2_quantile(0.5 * (1.0 - cl), edf));
-}
+void chi2_interval(double dev, double edf, double cl, double& lo, double& hi);
 
 namespace detail {
 
@@ -100,38 +82,15 @@ constexpr std::size_t kAcfMaxPoints = std::size_t(1) << 17;
 
 /// Lag-1 autocorrelation of the @p n values at @p x (Riley & Greenhall 2004, eq. 2). Two vectorised
 /// passes (the mean, then both sums), with no temporary.
-inline double lag1_acf(const double* x, Eigen::Index n) {
-    if (n < 2) return 0.0;
-    Eigen::Map<const Eigen::ArrayXd> v(x, n);
-    const double mean = v.mean();
-    const double den = (v - mean).square().sum();
-    const double num = ((v.head(n - 1) - mean) * (v.tail(n - 1) - mean)).sum();
-    return den > 0.0 ? num / den : 0.0;
-}
-inline double lag1_acf(const std::vector<double>& x) {
-    return lag1_acf(x.data(), static_cast<Eigen::Index>(x.size()));
-}
+double lag1_acf(const double* x, Eigen::Index n);
+double lag1_acf(const std::vector<double>& x);
 
 /// Removes the least-squares quadratic in the index from the @p n values at @p x (t in [-1, 1]).
 /// On that symmetric grid the odd power sums vanish and the even ones have closed forms, so the normal
 /// equations split into c1 = b1 / s2 and a 2 x 2 system for c0, c2; the data are read in two vectorised
 /// passes (the moments b0, b1, b2, then the subtraction).
-inline void remove_quadratic(double* x, Eigen::Index n) {
-    if (n < 3) return;
-    const double nd = static_cast<double>(n);
-    const double half = 0.5 * (nd - 1.0), inv = 1.0 / half;
-    // sum over i of (i - half)^2 and (i - half)^4, i = 0..n-1
-    const double q2 = nd * (nd * nd - 1.0) / 12.0;
-    const double q4 = nd * (nd * nd - 1.0) * (3.0 * nd * nd - 7.0) / 240.0;
-    const double s0 = nd, s2 = q2 * inv * inv, s4 = q4 * inv * inv * inv * inv;
-    Eigen::Map<Eigen::ArrayXd> v(x, n);
-    const auto t = (Eigen::ArrayXd::LinSpaced(n, 0.0, nd - 1.0) - half) * inv;
-    const double b0 = v.sum(), b1 = (v * t).sum(), b2 = (v * t.square()).sum();
-    const double det = s0 * s4 - s2 * s2;
-    const double c0 = (s4 * b0 - s2 * b2) / det, c1 = b1 / s2, c2 = (s0 * b2 - s2 * b0) / det;
-    v -= c0 + t * (c1 + t * c2);
-}
-inline void remove_quadratic(std::vector<double>& x) { remove_quadratic(x.data(), static_cast<Eigen::Index>(x.size())); }
+void remove_quadratic(double* x, Eigen::Index n);
+void remove_quadratic(std::vector<double>& x);
 
 /// Lag-1 ACF noise identification of phase decimated by m (see the design note). The decimated
 /// points and their differences live in a per-thread scratch that is not zeroed (detail::PhaseRecord).
@@ -175,10 +134,7 @@ int noise_id_acf(const Record& u, std::int64_t m, int dmax) {
 }
 
 /// Theoretical B1 ratio for N averages and tau exponent mu of the Allan variance (Barnes 1969).
-inline double b1_theory(double N, int mu) {
-    if (mu == 0) return N * std::log(N) / (2.0 * (N - 1.0) * std::log(2.0));
-    return N * (1.0 - std::pow(N, mu)) / (2.0 * (N - 1.0) * (1.0 - std::pow(2.0, mu)));
-}
+double b1_theory(double N, int mu);
 
 /// What the B1 ratio alone decides at one averaging factor: a noise type, or that the R(n) ratio must
 /// separate white from flicker phase noise (need_rn), with the overlapping Allan variance it divides by.
@@ -216,7 +172,7 @@ B1Step noise_id_b1_ratio(const Record& u, std::int64_t m, int fallback, bool ove
     const double md = static_cast<double>(m);
     const std::int64_t n_mod = nx - 3 * m + 1, n_al = nx - 2 * m;
     const double ovar = ovar_hint >= 0.0 ? ovar_hint
-                        : n_al >= 1 ? sum_sq_diff2(u.data(), n_al, m, 1) / (2.0 * md * md * static_cast<double>(n_al))
+                        : n_al >= 1 ? overlapping_allan_sum(u.data(), n_al, m) / (2.0 * md * md * static_cast<double>(n_al))
                                     : 0.0;
     if (overlapping && ovar > 0.0) avar = ovar;
     if (!(avar > 0.0)) return {fallback, false, ovar};
@@ -232,18 +188,7 @@ B1Step noise_id_b1_ratio(const Record& u, std::int64_t m, int fallback, bool ove
 
 /// The R(n) = Mod var / var decision between white (2), flicker phase (1) and, overriding B1, white
 /// frequency noise (0) at averaging factor m (SP 1065 section 5.6.3; theory with f_h = 1 / (2 tau0)).
-inline int noise_id_rn(double mvar, double ovar, std::int64_t m) {
-    const double md = static_cast<double>(m);
-    const double rn = mvar / ovar;
-    const double pi = 3.14159265358979323846;
-    const double r_white = 1.0 / md;
-    const double r_flicker = (3.0 * std::log(256.0 / 27.0) / (8.0 * pi * pi)) /
-                             ((1.038 + 3.0 * std::log(pi * md)) / (4.0 * pi * pi));
-    // A ratio nearer white frequency noise's (about 1/2) than flicker phase's overrides B1: with a handful of
-    // averages B1 scatters widely, R(n) (an overlapping estimate) much less.
-    if (rn > std::sqrt(r_flicker * 0.5)) return 0;
-    return rn > std::sqrt(r_white * r_flicker) ? 1 : 2;
-}
+int noise_id_rn(double mvar, double ovar, std::int64_t m);
 
 /// B1-ratio noise identification (with R(n) for phase noise) at averaging factor m; returns
 /// `fallback` when there are fewer than 3 averages.
@@ -255,7 +200,7 @@ int noise_id_b1(const Record& u, std::int64_t m, int fallback, bool overlapping,
     const auto nx = static_cast<Eigen::Index>(u.size());
     const double md = static_cast<double>(m);
     const double n_mod = static_cast<double>(nx - 3 * m + 1);
-    return noise_id_rn(sum_sq_mod(u.data(), nx, m) / (2.0 * md * md * md * md * n_mod), b.ovar, m);
+    return noise_id_rn(modified_allan_sum(u.data(), nx, m) / (2.0 * md * md * md * md * n_mod), b.ovar, m);
 }
 
 }  // namespace detail
@@ -279,27 +224,8 @@ int identify_noise(const Record& u, std::int64_t m, Statistic s, int fallback = 
 /// @brief Intervals for a result whose noise types are known: @p alpha is M x C (or 1 x C, or 1 x 1,
 /// broadcast).
 /// @throws invalid_argument for a shape mismatch, an alpha the statistic does not admit, cl outside (0, 1).
-inline ConfidenceResult confidence(const AllanResult& r, const Eigen::Ref<const Eigen::MatrixXi>& alpha,
-                                   double cl = 0.683) {
-    const Eigen::Index M = r.dev.rows(), C = r.dev.cols();
-    ALLANINS_CHECK((alpha.rows() == M || alpha.rows() == 1) && (alpha.cols() == C || alpha.cols() == 1),
-                   "alpha is ", alpha.rows(), " x ", alpha.cols(), ", the result ", M, " x ", C);
-    ALLANINS_CHECK(cl > 0.0 && cl < 1.0, "the confidence level must be in (0, 1), got ", cl);
-    ConfidenceResult out;
-    out.confidence = cl;
-    out.edf.resize(M, C);
-    out.dev_lo.resize(M, C);
-    out.dev_hi.resize(M, C);
-    out.alpha.resize(M, C);
-    for (Eigen::Index c = 0; c < C; ++c)
-        for (Eigen::Index k = 0; k < M; ++k) {
-            const int a = alpha(alpha.rows() == 1 ? 0 : k, alpha.cols() == 1 ? 0 : c);
-            out.alpha(k, c) = a;
-            out.edf(k, c) = edf(r.statistic, a, r.m[static_cast<std::size_t>(k)], r.n_phase);
-            chi2_interval(r.dev(k, c), out.edf(k, c), cl, out.dev_lo(k, c), out.dev_hi(k, c));
-        }
-    return out;
-}
+ConfidenceResult confidence(const AllanResult& r, const Eigen::Ref<const Eigen::MatrixXi>& alpha,
+                                   double cl = 0.683);
 
 namespace detail {
 
@@ -307,55 +233,7 @@ namespace detail {
 /// column @p c of @p alpha. Where the data are too short for any method, the previous tau's type is used.
 /// The same decisions as identify_noise() at each tau; the R(n) ratios that the B1 points need are
 /// computed afterwards, so that the threads share them rather than one thread taking them all.
-inline void identify_from_phase(const AllanResult& r, const PhaseRecord& u, Eigen::Index c, Eigen::MatrixXi& alpha) {
-    const Eigen::Index M = r.dev.rows();
-    const Statistic s = r.statistic;
-    const auto nx = static_cast<std::int64_t>(u.size());
-    // at most kAcfMaxPoints decimated points per tau, read with a stride of m and worked over several
-    // times in cache: about 3 ns a point, 12 of kParallelWork's units. On two threads when the taus
-    // together read enough of them.
-    double work = 0.0;
-    for (Eigen::Index k = 0; k < M; ++k)
-        work += 12.0 * static_cast<double>(std::min<std::int64_t>(r.n_phase / r.m[static_cast<std::size_t>(k)] + 1,
-                                                                 static_cast<std::int64_t>(kAcfMaxPoints)));
-    std::vector<B1Step> b1(static_cast<std::size_t>(M));
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(dynamic, 1) if (work >= kParallelWork)
-#endif
-    for (Eigen::Index k = 0; k < M; ++k) {
-        const std::int64_t m = r.m[static_cast<std::size_t>(k)];
-        // -100 marks "too short": resolved below from the previous tau
-        const double hint = s == Statistic::oadev ? r.dev(k, c) * r.dev(k, c) : -1.0;
-        if ((nx + m - 1) / m >= 30) {
-            b1[static_cast<std::size_t>(k)].alpha = noise_id_acf(u, m, difference_order(s));
-        } else {
-            b1[static_cast<std::size_t>(k)] =
-                noise_id_b1_ratio(u, m, -100, s != Statistic::adev && s != Statistic::hdev, hint);
-        }
-    }
-    // R(n) where B1 points at phase noise: a modified Allan sum over the record each, a few large m
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(dynamic, 1) if (work >= kParallelWork)
-#endif
-    for (Eigen::Index k = 0; k < M; ++k) {
-        B1Step& b = b1[static_cast<std::size_t>(k)];
-        if (!b.need_rn) continue;
-        const std::int64_t m = r.m[static_cast<std::size_t>(k)];
-        const double md = static_cast<double>(m);
-        const double mvar = sum_sq_mod(u.data(), static_cast<Eigen::Index>(nx), m) /
-                            (2.0 * md * md * md * md * static_cast<double>(nx - 3 * m + 1));
-        b.alpha = noise_id_rn(mvar, b.ovar, m);
-    }
-    for (Eigen::Index k = 0; k < M; ++k) {
-        const int a = b1[static_cast<std::size_t>(k)].alpha;
-        alpha(k, c) = a == -100 ? -100 : std::clamp(a, min_alpha(s), 2);  // as identify_noise() clamps
-    }
-    int prev = 0;
-    for (Eigen::Index k = 0; k < M; ++k) {
-        if (alpha(k, c) < min_alpha(s)) alpha(k, c) = prev;
-        prev = alpha(k, c);
-    }
-}
+void identify_from_phase(const AllanResult& r, const PhaseRecord& u, Eigen::Index c, Eigen::MatrixXi& alpha);
 
 }  // namespace detail
 
@@ -427,3 +305,18 @@ DeviationWithConfidence deviation_with_confidence(Statistic s, const Eigen::Matr
 }
 
 }  // namespace allanins
+
+#define ALLANINS_CONFIDENCE_INSTANCE(X, D)                                                                  \
+    X ConfidenceResult confidence<D>(const AllanResult&, const Eigen::MatrixBase<D>&, DataType, double);     \
+    X DeviationWithConfidence deviation_with_confidence<D>(Statistic, const Eigen::MatrixBase<D>&, double,    \
+                                                           DataType, const TauSpec&, double);
+#if !defined(ALLANINS_HEADER_ONLY)
+// compiled once, in liballanins (src/confidence.cpp), for the data types of ALLANINS_FOR_EACH_DATA_TYPE
+namespace allanins {
+ALLANINS_FOR_EACH_DATA_TYPE(ALLANINS_CONFIDENCE_INSTANCE, extern template)
+}  // namespace allanins
+#endif
+
+#if defined(ALLANINS_HEADER_ONLY)
+#include "allanins/impl/confidence-inl.hpp"
+#endif

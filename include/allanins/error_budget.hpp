@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "allanins/config.hpp"
 #include "allanins/errors.hpp"
 #include "allanins/propagation.hpp"
 #include "allanins/sensor_errors.hpp"
@@ -152,5 +153,18 @@ using ErrorBudgetf = ErrorBudget<float>;
 using ErrorAllowanced = ErrorAllowance<double>;
 using ErrorAllowancef = ErrorAllowance<float>;
 /// @}
+
+/// The instances compiled into liballanins, for double and float (src/error_model_double.cpp,
+/// src/error_model_float.cpp).
+#define ALLANINS_ERROR_BUDGET_INSTANCES(X, S)                                                                  \
+    X ErrorBudget<S> error_budget<S>(const Trajectory<S>&, const SensorErrors<S>&, const PropagationOptions<S>&, \
+                                     PropagationMode, const Eigen::Ref<const Eigen::Matrix<S, Eigen::Dynamic, 1>>&); \
+    X ErrorAllowance<S> error_allowance<S>(const Trajectory<S>&, const SensorErrors<S>&,                        \
+                                           const PropagationOptions<S>&, PropagationMode, S, S,                  \
+                                           const Eigen::Matrix<S, 3, 1>&);
+#if !defined(ALLANINS_HEADER_ONLY)
+ALLANINS_ERROR_BUDGET_INSTANCES(extern template, double)
+ALLANINS_ERROR_BUDGET_INSTANCES(extern template, float)
+#endif
 
 }  // namespace allanins

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "allanins/config.hpp"
 #include "allanins/errors.hpp"
 #include "allanins/detail/generic_propagation.hpp"
 #include "allanins/propagation.hpp"
@@ -243,5 +244,16 @@ MonteCarloResult<Scalar> monte_carlo(const Trajectory<Scalar>& traj, const Senso
 using MonteCarloResultd = MonteCarloResult<double>;
 using MonteCarloResultf = MonteCarloResult<float>;
 /// @}
+
+/// The instances compiled into liballanins, for double and float (src/error_model_double.cpp,
+/// src/error_model_float.cpp).
+#define ALLANINS_MONTE_CARLO_INSTANCES(X, S)                                                                   \
+    X MonteCarloResult<S> monte_carlo<S>(const Trajectory<S>&, const SensorErrors<S>&,                          \
+                                         const PropagationOptions<S>&, std::size_t, std::uint64_t,               \
+                                         const Eigen::Ref<const Eigen::Matrix<S, Eigen::Dynamic, 1>>&);
+#if !defined(ALLANINS_HEADER_ONLY)
+ALLANINS_MONTE_CARLO_INSTANCES(extern template, double)
+ALLANINS_MONTE_CARLO_INSTANCES(extern template, float)
+#endif
 
 }  // namespace allanins

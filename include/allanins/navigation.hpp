@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "allanins/config.hpp"
 #include "allanins/errors.hpp"
 #include "allanins/rk4.hpp"
 #include "allanins/trajectory.hpp"
@@ -404,5 +405,11 @@ private:
 
 using NavigationTrajectoryd = NavigationTrajectory<double>;
 using NavigationTrajectoryf = NavigationTrajectory<float>;
+
+#if !defined(ALLANINS_HEADER_ONLY)
+// compiled once, in liballanins (src/error_model_double.cpp, src/error_model_float.cpp)
+extern template class NavigationTrajectory<double>;
+extern template class NavigationTrajectory<float>;
+#endif
 
 }  // namespace allanins

@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "allanins/config.hpp"
 #include "allanins/detail/article_kernels.hpp"
 #include "allanins/detail/generic_propagation.hpp"
 #include "allanins/error_dynamics.hpp"
@@ -342,6 +343,19 @@ template <typename Scalar>
 void ins_covariance_any(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& sensor,
                         const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p);
 
+/// The instances compiled into liballanins (src/error_model_double.cpp, src/error_model_float.cpp):
+/// the article kernels and the generic propagation of every model, for double and float.
+#define ALLANINS_PROPAGATION_INSTANCES(X, S)                                                              \
+    X void ins_envelope_any<S>(const Trajectory<S>&, const SensorErrors<S>&, const PropagationOptions<S>&, \
+                               Propagation<S>&);                                                          \
+    X void ins_covariance_any<S>(const Trajectory<S>&, const SensorErrors<S>&, const PropagationOptions<S>&, \
+                                 Propagation<S>&);
+#if !defined(ALLANINS_HEADER_ONLY)
+// (declared here, before any use, so that no translation unit instantiates them implicitly)
+ALLANINS_PROPAGATION_INSTANCES(extern template, double)
+ALLANINS_PROPAGATION_INSTANCES(extern template, float)
+#endif
+
 /// The generic envelope (any model provider) recorded into p.
 template <typename Scalar, typename Model>
 void generic_envelope_record(const Model& model, const SensorErrors<Scalar>& s, const PropagationOptions<Scalar>& opt,
@@ -517,5 +531,23 @@ using Propagationf = Propagation<float>;
 using PropagationOptionsd = PropagationOptions<double>;
 using PropagationOptionsf = PropagationOptions<float>;
 /// @}
+
+/// The entry points compiled into liballanins, for double and float (src/error_model_*.cpp).
+#define ALLANINS_PROPAGATE_INSTANCES(X, S)                                                                  \
+    X struct Propagation<S>;                                                                                \
+    X Propagation<S> propagate_envelope<S>(const Trajectory<S>&, const SensorErrors<S>&,                     \
+                                           const PropagationOptions<S>&);                                   \
+    X void propagate_envelope_into<S>(Propagation<S>&, const Trajectory<S>&, const SensorErrors<S>&,          \
+                                      const PropagationOptions<S>&);                                        \
+    X Propagation<S> propagate_covariance<S>(const Trajectory<S>&, const SensorErrors<S>&,                   \
+                                             const PropagationOptions<S>&);                                 \
+    X void propagate_covariance_into<S>(Propagation<S>&, const Trajectory<S>&, const SensorErrors<S>&,        \
+                                        const PropagationOptions<S>&);                                      \
+    X Propagation<S> propagate<S>(const Trajectory<S>&, const SensorErrors<S>&, const PropagationOptions<S>&, \
+                                  PropagationMode);
+#if !defined(ALLANINS_HEADER_ONLY)
+ALLANINS_PROPAGATE_INSTANCES(extern template, double)
+ALLANINS_PROPAGATE_INSTANCES(extern template, float)
+#endif
 
 }  // namespace allanins

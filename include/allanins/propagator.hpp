@@ -34,6 +34,7 @@
 
 #include <Eigen/Core>
 
+#include "allanins/config.hpp"
 #include "allanins/error_dynamics.hpp"
 #include "allanins/errors.hpp"
 #include "allanins/navigation.hpp"
@@ -286,5 +287,11 @@ using ErrorPropagatord = ErrorPropagator<double>;
 using ErrorPropagatorf = ErrorPropagator<float>;
 using GaussMarkovBiasesd = GaussMarkovBiases<double>;
 using GaussMarkovBiasesf = GaussMarkovBiases<float>;
+
+#if !defined(ALLANINS_HEADER_ONLY)
+// compiled once, in liballanins (src/error_model_double.cpp, src/error_model_float.cpp)
+extern template class ErrorPropagator<double>;
+extern template class ErrorPropagator<float>;
+#endif
 
 }  // namespace allanins

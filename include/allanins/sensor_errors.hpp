@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "allanins/config.hpp"
 #include "allanins/errors.hpp"
 
 namespace allanins {
@@ -274,5 +275,13 @@ SensorErrors<Scalar> paper_sensor_errors() {
 using SensorErrorsd = SensorErrors<double>;
 using SensorErrorsf = SensorErrors<float>;
 /// @}
+
+#if !defined(ALLANINS_HEADER_ONLY)
+// compiled once, in liballanins (src/error_model_double.cpp, src/error_model_float.cpp)
+extern template struct SensorErrors<double>;
+extern template struct SensorErrors<float>;
+extern template SensorErrors<double> paper_sensor_errors<double>();
+extern template SensorErrors<float> paper_sensor_errors<float>();
+#endif
 
 }  // namespace allanins

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "allanins/config.hpp"
 #include "allanins/errors.hpp"
 
 namespace allanins {
@@ -354,5 +355,19 @@ using CoordinatedTurnTrajectoryf = CoordinatedTurnTrajectory<float>;
 using SampledTrajectoryd = SampledTrajectory<double>;
 using SampledTrajectoryf = SampledTrajectory<float>;
 /// @}
+
+#if !defined(ALLANINS_HEADER_ONLY)
+// compiled once, in liballanins (src/error_model_double.cpp, src/error_model_float.cpp)
+extern template class Trajectory<double>;
+extern template class Trajectory<float>;
+extern template class PaperTrajectory<double>;
+extern template class PaperTrajectory<float>;
+extern template class LevelFlightTrajectory<double>;
+extern template class LevelFlightTrajectory<float>;
+extern template class CoordinatedTurnTrajectory<double>;
+extern template class CoordinatedTurnTrajectory<float>;
+extern template class SampledTrajectory<double>;
+extern template class SampledTrajectory<float>;
+#endif
 
 }  // namespace allanins

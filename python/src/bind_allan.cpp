@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "allanins/allan.hpp"
+#include "allanins/detail/simd.hpp"
 #include "allanins/confidence.hpp"
 #include "bind_common.hpp"
 

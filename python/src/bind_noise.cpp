@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "allanins/confidence.hpp"
+#include "allanins/detail/chi2.hpp"
 #include "allanins/noise_fit.hpp"
 #include "allanins/noise_model.hpp"
 #include "allanins/units.hpp"

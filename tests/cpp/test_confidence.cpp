@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <allanins/confidence.hpp>
+#include <allanins/detail/chi2.hpp>  // the chi-squared quantile, checked directly
 
 #include <cmath>
 #include <cstdint>

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <allanins/allan.hpp>
+#include <allanins/detail/allan_kernels.hpp>  // the kernels of each level, called directly
 
 #include <cstdint>
 #include <cstdlib>

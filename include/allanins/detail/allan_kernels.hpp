@@ -14,16 +14,13 @@
 #include <omp.h>
 #endif
 
+#include "allanins/detail/parallel.hpp"
 #include "allanins/detail/simd.hpp"
 
 namespace allanins::detail {
 
 using Index = Eigen::Index;
 
-/// Below this many element operations a statistic runs on one thread. Waking a second thread costs
-/// little on an idle machine but up to a scheduler time slice (several ms) on a busy one, more than a
-/// small job takes in all (2e7 operations: about 5 ms on one core); above it the threads pay off.
-constexpr double kParallelWork = 2e7;
 
 /// sum_{i<n} (u[i+2m] - 2u[i+m] + u[i])^2 with i stepping by @p stride; n terms.
 inline double sum_sq_diff2(const double* u, Index n, Index m, Index stride) {

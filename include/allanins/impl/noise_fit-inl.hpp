@@ -1,0 +1,750 @@
+#pragma once
+// The definitions of noise_fit.hpp: included by that header in the header-only mode
+// (ALLANINS_HEADER_ONLY), compiled once into liballanins otherwise (src/noise_fit.cpp).
+
+#include <Eigen/Cholesky>
+
+#include "allanins/detail/chi2.hpp"
+#include "allanins/noise_fit.hpp"
+
+namespace allanins {
+
+namespace detail {
+
+/// The fitted points of one channel: tau (s), measured Allan variance s2, and v = 2 / nu.
+struct FitPoints {
+    std::vector<double> tau, s2, v;
+    int size() const { return static_cast<int>(tau.size()); }
+};
+
+struct Shape {
+    ComponentKind kind;
+    double p;  ///< T (s) or f (Hz)
+};
+
+inline double shaped_basis(const Shape& s, double tau) {
+    return s.kind == ComponentKind::gauss_markov ? gauss_markov_avar(tau, s.p) : sinusoid_avar(tau, s.p);
+}
+
+/// Basis j of the design (0..4 power terms, then the shapes) at tau.
+inline double design_basis(int j, double tau, const std::vector<Shape>& shapes) {
+    return j < kNoiseTerms ? noise_basis(j, tau) : shaped_basis(shapes[static_cast<std::size_t>(j - kNoiseTerms)], tau);
+}
+
+/// Lawson-Hanson NNLS on the normal equations: min x' G x - 2 h' x subject to x >= 0, for the
+/// variables in @p allowed. G is small (at most 5 + 3) and has a unit diagonal.
+/// Small matrices of at most kMaxFitTerms rows and columns, on the stack.
+constexpr int kMaxFitTerms = 12;
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFitTerms, kMaxFitTerms>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFitTerms, 1>;
+
+inline Eigen::VectorXd nnls_gram(const Eigen::MatrixXd& G, const Eigen::VectorXd& h, const std::vector<bool>& allowed) {
+    const Eigen::Index p = G.rows();
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(p);
+    std::vector<bool> passive(static_cast<std::size_t>(p), false);
+    const double tol = 1e-12 * std::max(h.cwiseAbs().maxCoeff(), 1e-300);
+    auto solve_passive = [&](Eigen::VectorXd& z) {
+        std::vector<Eigen::Index> idx;
+        for (Eigen::Index j = 0; j < p; ++j)
+            if (passive[static_cast<std::size_t>(j)]) idx.push_back(j);
+        z.setZero(p);
+        const auto q = static_cast<Eigen::Index>(idx.size());
+        if (q == 0) return;
+        SmallMatrix Gp(q, q);
+        SmallVector hp(q);
+        for (Eigen::Index a = 0; a < q; ++a) {
+            hp[a] = h[idx[static_cast<std::size_t>(a)]];
+            for (Eigen::Index b = 0; b < q; ++b) Gp(a, b) = G(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(b)]);
+            Gp(a, a) *= 1.0 + 1e-13;  // keeps a nearly collinear pair solvable
+        }
+        const SmallVector zp = Gp.llt().solve(hp);
+        for (Eigen::Index a = 0; a < q; ++a) z[idx[static_cast<std::size_t>(a)]] = zp[a];
+    };
+    for (int outer = 0; outer < 3 * static_cast<int>(p) + 10; ++outer) {
+        const Eigen::VectorXd w = h - G * x;
+        Eigen::Index jmax = -1;
+        double wmax = tol;
+        for (Eigen::Index j = 0; j < p; ++j)
+            if (allowed[static_cast<std::size_t>(j)] && !passive[static_cast<std::size_t>(j)] && w[j] > wmax) {
+                wmax = w[j];
+                jmax = j;
+            }
+        if (jmax < 0) break;
+        passive[static_cast<std::size_t>(jmax)] = true;
+        for (int inner = 0; inner < 3 * static_cast<int>(p) + 10; ++inner) {
+            Eigen::VectorXd z;
+            solve_passive(z);
+            bool ok = z.allFinite();
+            for (Eigen::Index j = 0; j < p && ok; ++j)
+                if (passive[static_cast<std::size_t>(j)] && z[j] <= 0.0) ok = false;
+            if (ok) {
+                x = z;
+                break;
+            }
+            if (!z.allFinite()) {
+                passive[static_cast<std::size_t>(jmax)] = false;
+                break;
+            }
+            double step = 1.0;
+            for (Eigen::Index j = 0; j < p; ++j)
+                if (passive[static_cast<std::size_t>(j)] && z[j] <= 0.0) step = std::min(step, x[j] / (x[j] - z[j]));
+            x += step * (z - x);
+            for (Eigen::Index j = 0; j < p; ++j)
+                if (passive[static_cast<std::size_t>(j)] && x[j] <= 1e-14 * std::abs(z[j]) + 1e-300) {
+                    passive[static_cast<std::size_t>(j)] = false;
+                    x[j] = 0.0;
+                }
+        }
+    }
+    return x;
+}
+
+/// Paule-Mandel: the s2 >= 0 with sum e^2 / (v + s2) = dof (0 when sampling error explains e).
+inline double model_error_variance(const Eigen::VectorXd& e, const Eigen::VectorXd& v, int dof) {
+    if (dof <= 0) return 0.0;
+    auto q = [&](double s2) { return (e.array().square() / (v.array() + s2)).sum() - dof; };
+    if (q(0.0) <= 0.0) return 0.0;
+    double lo = 0.0, hi = std::max(e.array().square().maxCoeff(), 1e-12);
+    while (q(hi) > 0.0) hi *= 4.0;
+    for (int it = 0; it < 40 && hi - lo > 1e-4 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (q(mid) > 0.0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/// One reweighted fit of the points [k0, n) with the power terms in @p allowed and the given shapes.
+struct Fit {
+    std::vector<Shape> shapes;
+    std::array<bool, kNoiseTerms> allowed{{true, true, true, true, true}};
+    Eigen::VectorXd c;   ///< weights: 5 power terms, then one per shape
+    Eigen::VectorXd m;   ///< model at the points
+    double sm2 = 0.0;    ///< model-error variance
+    double bic = std::numeric_limits<double>::infinity();
+    int k0 = 0;
+    bool ok = false;
+
+    /// Number of parameters: non-zero weights, the shapes of non-zero components, and s_m if used.
+    int parameters() const {
+        int p = 0;
+        for (Eigen::Index j = 0; j < c.size(); ++j)
+            if (c[j] > 0.0) p += j < kNoiseTerms ? 1 : 2;
+        return p + (sm2 > 0.0 ? 1 : 0);
+    }
+    double model(double tau) const {
+        double v = 0.0;
+        for (Eigen::Index j = 0; j < c.size(); ++j)
+            if (c[j] > 0.0) v += c[j] * design_basis(static_cast<int>(j), tau, shapes);
+        return v;
+    }
+};
+
+inline Fit irls(const FitPoints& d, int k0, const std::vector<Shape>& shapes, const std::array<bool, kNoiseTerms>& allowed,
+                int iterations) {
+    Fit f;
+    f.shapes = shapes;
+    f.allowed = allowed;
+    f.k0 = k0;
+    const int n = d.size() - k0;
+    const int p = kNoiseTerms + static_cast<int>(shapes.size());
+    Eigen::MatrixXd A(n, p);
+    Eigen::VectorXd s2(n), v(n);
+    for (int i = 0; i < n; ++i) {
+        const double tau = d.tau[static_cast<std::size_t>(k0 + i)];
+        for (int j = 0; j < p; ++j) A(i, j) = design_basis(j, tau, shapes);
+        s2[i] = d.s2[static_cast<std::size_t>(k0 + i)];
+        v[i] = d.v[static_cast<std::size_t>(k0 + i)];
+    }
+    std::vector<bool> free(static_cast<std::size_t>(p), true);
+    for (int j = 0; j < kNoiseTerms; ++j) free[static_cast<std::size_t>(j)] = allowed[static_cast<std::size_t>(j)];
+    Eigen::VectorXd m = s2, c = Eigen::VectorXd::Zero(p);
+    double sm2 = 0.0;
+    bool any = false;
+    Eigen::MatrixXd Aw(n, p);
+    Eigen::VectorXd bw(n), scale(p);
+    for (int it = 0; it < iterations; ++it) {
+        for (int i = 0; i < n; ++i) {
+            const double w = 1.0 / (m[i] * std::sqrt(v[i] + sm2));
+            Aw.row(i) = A.row(i) * w;
+            bw[i] = s2[i] * w;
+        }
+        for (int j = 0; j < p; ++j) {
+            scale[j] = Aw.col(j).norm();
+            if (!(scale[j] > 0.0) || !std::isfinite(scale[j])) {
+                scale[j] = 1.0;
+                free[static_cast<std::size_t>(j)] = false;
+            }
+            Aw.col(j) /= scale[j];
+        }
+        const Eigen::MatrixXd G = Aw.transpose() * Aw;
+        const Eigen::VectorXd h = Aw.transpose() * bw;
+        const Eigen::VectorXd cn = nnls_gram(G, h, free).cwiseQuotient(scale);
+        const Eigen::VectorXd mn = A * cn;
+        if (!(mn.minCoeff() > 0.0) || !mn.allFinite()) break;
+        c = cn;
+        m = mn;
+        any = true;
+        int np = 0;
+        for (int j = 0; j < p; ++j)
+            if (c[j] > 0.0) np += j < kNoiseTerms ? 1 : 2;
+        sm2 = model_error_variance((s2.array() / m.array() - 1.0).matrix(), v, n - np);
+    }
+    f.c = c;
+    f.m = m;
+    f.sm2 = sm2;
+    f.ok = any;
+    if (any) {
+        double nll = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const double V = v[i] + sm2, e = s2[i] / m[i] - 1.0;
+            nll += std::log(m[i] * m[i] * V) + e * e / V;
+        }
+        f.bic = nll + f.parameters() * std::log(static_cast<double>(n));
+    }
+    return f;
+}
+
+/// The range of shapes the fit may use on the fitted range [tau_lo, tau_hi] (tau0: sample period):
+/// correlation times in [16 tau_lo, tau_hi / 2] (a bump seen over four octaves at least), frequencies in
+/// [4 / tau_hi, 1 / (2 max(tau0, tau_lo))].
+inline std::pair<double, double> shape_range(ComponentKind kind, double tau_lo, double tau_hi, double tau0) {
+    if (kind == ComponentKind::gauss_markov) return {16.0 * tau_lo, tau_hi / 2.0};
+    return {4.0 / tau_hi, std::min(0.5 / tau0, 0.5 / tau_lo)};
+}
+
+/// shape_range() on a grid: 2 per octave for T, 3 per octave for f.
+inline std::vector<double> shape_grid(ComponentKind kind, double tau_lo, double tau_hi, double tau0) {
+    std::vector<double> g;
+    const auto [a, b] = shape_range(kind, tau_lo, tau_hi, tau0);
+    const double per_octave = kind == ComponentKind::gauss_markov ? 2.0 : 3.0;
+    if (!(b > a)) return g;
+    const int k = static_cast<int>(std::ceil(std::log2(b / a) * per_octave));
+    for (int i = 0; i <= k; ++i) g.push_back(a * std::pow(b / a, k == 0 ? 0.0 : static_cast<double>(i) / k));
+    return g;
+}
+
+/// Forward selection of shaped components on the points [k0, n) (design note).
+inline Fit select_model(const FitPoints& d, int k0, double tau0, const NoiseFitOptions& opt, int iterations) {
+    const std::array<bool, kNoiseTerms> all{{true, true, true, true, true}};
+    Fit best = irls(d, k0, {}, all, iterations);
+    if (!best.ok) return best;
+    const double lo = d.tau[static_cast<std::size_t>(k0)], hi = d.tau.back();
+    const int search_iterations = std::min(iterations, 3);
+    for (;;) {
+        int n_gm = 0, n_sin = 0;
+        for (const auto& s : best.shapes) (s.kind == ComponentKind::gauss_markov ? n_gm : n_sin)++;
+        Fit cand;
+        for (ComponentKind kind : {ComponentKind::gauss_markov, ComponentKind::sinusoid}) {
+            if (kind == ComponentKind::gauss_markov ? n_gm >= opt.max_gauss_markov : n_sin >= opt.max_sinusoids) continue;
+            const auto grid = shape_grid(kind, lo, hi, tau0);
+            Fit kbest;
+            std::size_t ibest = 0;
+            for (std::size_t i = 0; i < grid.size(); ++i) {
+                auto shapes = best.shapes;
+                shapes.push_back({kind, grid[i]});
+                Fit f = irls(d, k0, shapes, all, search_iterations);
+                if (f.ok && f.bic < kbest.bic) {
+                    kbest = std::move(f);
+                    ibest = i;
+                }
+            }
+            if (!kbest.ok) continue;
+            // golden-section refinement of the shape in log space between the grid neighbours
+            if (grid.size() > 2) {
+                double a = std::log(grid[ibest == 0 ? 0 : ibest - 1]), b = std::log(grid[std::min(ibest + 1, grid.size() - 1)]);
+                const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+                auto eval = [&](double lp) {
+                    auto shapes = best.shapes;
+                    shapes.push_back({kind, std::exp(lp)});
+                    return irls(d, k0, shapes, all, search_iterations);
+                };
+                double x1 = b - g * (b - a), x2 = a + g * (b - a);
+                Fit f1 = eval(x1), f2 = eval(x2);
+                for (int it = 0; it < 10; ++it) {
+                    if (f1.bic < f2.bic) {
+                        b = x2;
+                        x2 = x1;
+                        f2 = std::move(f1);
+                        x1 = b - g * (b - a);
+                        f1 = eval(x1);
+                    } else {
+                        a = x1;
+                        x1 = x2;
+                        f1 = std::move(f2);
+                        x2 = a + g * (b - a);
+                        f2 = eval(x2);
+                    }
+                }
+                Fit& fr = f1.bic < f2.bic ? f1 : f2;
+                if (fr.ok && fr.bic < kbest.bic) kbest = std::move(fr);
+            }
+            if (kbest.bic < cand.bic) cand = std::move(kbest);
+        }
+        if (!cand.ok) break;
+        Fit full = irls(d, k0, cand.shapes, all, iterations);
+        if (!(full.ok && full.bic < best.bic - kAdmitBic && full.c[full.c.size() - 1] > 0.0)) break;
+        best = std::move(full);
+    }
+    return best;
+}
+
+/// Jacobian of the model at @p tau with respect to the parameters of @p f (its non-zero weights, then
+/// the log shapes of its non-zero components), in the order of @p params (fit_parameters(): 0..4 power,
+/// 5 + i weight of shape i, -1 - i log shape of shape i).
+inline Eigen::RowVectorXd model_gradient(const Fit& f, double tau, const std::vector<int>& params) {
+    Eigen::RowVectorXd g(static_cast<Eigen::Index>(params.size()));
+    for (std::size_t a = 0; a < params.size(); ++a) {
+        const int q = params[a];
+        if (q >= 0) {
+            g[static_cast<Eigen::Index>(a)] = design_basis(q, tau, f.shapes);
+        } else {
+            const std::size_t i = static_cast<std::size_t>(-1 - q);
+            Shape up = f.shapes[i], dn = f.shapes[i];
+            const double h = 1e-4;
+            up.p *= std::exp(h);
+            dn.p *= std::exp(-h);
+            g[static_cast<Eigen::Index>(a)] =
+                f.c[kNoiseTerms + static_cast<Eigen::Index>(i)] * (shaped_basis(up, tau) - shaped_basis(dn, tau)) / (2.0 * h);
+        }
+    }
+    return g;
+}
+
+inline std::vector<int> fit_parameters(const Fit& f) {
+    std::vector<int> params;
+    for (int j = 0; j < static_cast<int>(f.c.size()); ++j)
+        if (f.c[j] > 0.0) params.push_back(j);
+    for (std::size_t i = 0; i < f.shapes.size(); ++i)
+        if (f.c[kNoiseTerms + static_cast<Eigen::Index>(i)] > 0.0) params.push_back(-1 - static_cast<int>(i));
+    return params;
+}
+
+/// Inflated covariance of the parameters of @p f (design note); empty when not determined.
+inline Eigen::MatrixXd fit_covariance(const FitPoints& d, const Fit& f, const std::vector<int>& params,
+                                      int leave_out = -1, bool inflated = true) {
+    const int n = d.size() - f.k0;
+    const auto q = static_cast<Eigen::Index>(params.size());
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(q, q);
+    for (int i = 0; i < n; ++i) {
+        if (i == leave_out) continue;
+        const double tau = d.tau[static_cast<std::size_t>(f.k0 + i)];
+        const double V = d.v[static_cast<std::size_t>(f.k0 + i)] + f.sm2;
+        const Eigen::RowVectorXd g = model_gradient(f, tau, params) / f.m[i];
+        F.noalias() += g.transpose() * g / V;
+    }
+    if (q == 0) return F;
+    Eigen::VectorXd s = F.diagonal().cwiseSqrt();
+    for (Eigen::Index a = 0; a < q; ++a)
+        if (!(s[a] > 0.0)) return Eigen::MatrixXd();
+    const Eigen::MatrixXd Fs = s.cwiseInverse().asDiagonal() * F * s.cwiseInverse().asDiagonal();
+    Eigen::LLT<Eigen::MatrixXd> llt(Fs);
+    if (llt.info() != Eigen::Success) return Eigen::MatrixXd();
+    Eigen::MatrixXd cov = llt.solve(Eigen::MatrixXd::Identity(q, q));
+    cov = s.cwiseInverse().asDiagonal() * cov * s.cwiseInverse().asDiagonal();
+    if (!cov.allFinite() || (cov.diagonal().array() < 0.0).any()) return Eigen::MatrixXd();
+    if (!inflated) return cov;
+    for (Eigen::Index a = 0; a < q; ++a)
+        for (Eigen::Index b = 0; b < q; ++b) {
+            const auto fac = [&](int p) { return p >= 0 && p < 2 ? kCorrelationInflation : kLongTauInflation; };
+            cov(a, b) *= std::sqrt(fac(params[static_cast<std::size_t>(a)]) * fac(params[static_cast<std::size_t>(b)]));
+        }
+    return cov;
+}
+
+inline void check_fit_input(const AllanResult& r, const ConfidenceResult& ci) {
+    ALLANINS_CHECK(r.statistic == Statistic::oadev || r.statistic == Statistic::adev,
+                   "the noise model is that of the Allan variance: give an oadev or adev result, got ", name(r.statistic));
+    ALLANINS_CHECK(ci.edf.rows() == r.dev.rows() && ci.edf.cols() == r.dev.cols(), "the confidence result is ",
+                   ci.edf.rows(), " x ", ci.edf.cols(), ", the deviation ", r.dev.rows(), " x ", r.dev.cols());
+    ALLANINS_CHECK(r.dev.rows() >= 1 && r.dev.cols() >= 1, "the result has no point");
+    ALLANINS_CHECK(static_cast<Eigen::Index>(r.m.size()) == r.dev.rows() && r.taus.size() == r.dev.rows(),
+                   "the result has ", r.m.size(), " averaging factors and ", r.taus.size(), " taus for ", r.dev.rows(),
+                   " rows");
+}
+
+/// 5 % chi-squared quantile: exact for few degrees of freedom, Wilson-Hilferty (relative error below
+/// 1e-3 there) beyond 50, where the exact series would cost milliseconds per channel.
+inline double chi2_q05(double nu) {
+    const double h = 2.0 / (9.0 * nu);
+    return nu > 50.0 ? nu * std::pow(1.0 - h - kUpperBoundZ * std::sqrt(h), 3) : chi2_quantile(0.05, nu);
+}
+
+/// Fits one channel; writes row @p c of @p out.
+inline void fit_channel(const FitPoints& d, double tau0, const NoiseFitOptions& opt, Eigen::Index c, NoiseCoefficients& out) {
+    const int n = d.size();
+    // 1. the sensor-filter region: from the shortest tau, a point is left out while it lies below the model
+    //    fitted to the points after it by more than 6 % and 3 sampling standard deviations
+    int k0 = 0;
+    if (opt.detect_filter) {
+        std::vector<Shape> shapes;  // the components found once, on the points after the first
+        bool selected = false;
+        while (k0 + 1 < n / 3) {
+            // those components, less those that the shorter range no longer admits
+            std::vector<Shape> valid;
+            for (const auto& sh : shapes) {
+                const auto [a, b] = shape_range(sh.kind, d.tau[static_cast<std::size_t>(k0 + 1)], d.tau.back(), tau0);
+                if (sh.p >= a * (1.0 - 1e-9) && sh.p <= b * (1.0 + 1e-9)) valid.push_back(sh);
+            }
+            const Fit rest = selected ? irls(d, k0 + 1, valid, {{true, true, true, true, true}}, opt.iterations)
+                                      : select_model(d, k0 + 1, tau0, opt, opt.iterations);
+            if (!rest.ok) break;
+            if (!selected) shapes = rest.shapes;
+            selected = true;
+            const double pred = rest.model(d.tau[static_cast<std::size_t>(k0)]);
+            const double e0 = d.s2[static_cast<std::size_t>(k0)] / pred - 1.0;
+            const double sd = std::sqrt(d.v[static_cast<std::size_t>(k0)]);
+            if (!(pred > 0.0) || !(e0 < -std::max(3.0 * sd, 0.06))) break;
+            ++k0;
+        }
+    }
+    // 2. the model
+    Fit fit = select_model(d, k0, tau0, opt, opt.iterations);
+    ALLANINS_CHECK(fit.ok, "channel ", c, ": the noise model could not be fitted to the curve");
+    const int nf = n - k0;
+    // 3. backward elimination: a power-law term or component goes when the fit without it has a Bayesian
+    //    information criterion less than kAdmitBic above the fit with it (it does not earn its place)
+    for (;;) {
+        Fit best_without;
+        for (int q = 0; q < static_cast<int>(fit.c.size()); ++q) {
+            if (!(fit.c[q] > 0.0)) continue;
+            std::array<bool, kNoiseTerms> allowed = fit.allowed;
+            auto shapes = fit.shapes;
+            if (q < kNoiseTerms) {
+                allowed[static_cast<std::size_t>(q)] = false;
+            } else {
+                shapes.erase(shapes.begin() + (q - kNoiseTerms));
+            }
+            Fit f = irls(d, k0, shapes, allowed, opt.iterations);
+            if (f.ok && f.bic < best_without.bic) best_without = std::move(f);
+        }
+        if (!best_without.ok || !(best_without.bic < fit.bic + kAdmitBic)) break;
+        fit = std::move(best_without);
+    }
+    // zero-weight terms are out of the model
+    for (int j = 0; j < kNoiseTerms; ++j)
+        if (!(fit.c[j] > 0.0)) fit.allowed[static_cast<std::size_t>(j)] = false;
+    // 4. coefficients
+    const auto params = fit_parameters(fit);
+    const Eigen::MatrixXd cov = fit_covariance(d, fit, params);
+    auto sd_of = [&](int q) {
+        for (std::size_t a = 0; a < params.size(); ++a)
+            if (params[a] == q && cov.size()) return std::sqrt(cov(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(a)));
+        return std::numeric_limits<double>::infinity();
+    };
+    NoiseModel model;
+    for (int j = 0; j < kNoiseTerms; ++j) model.power[j] = std::max(fit.c[j], 0.0);
+    for (std::size_t i = 0; i < fit.shapes.size(); ++i) {
+        const double w = fit.c[kNoiseTerms + static_cast<Eigen::Index>(i)];
+        if (!(w > 0.0)) continue;
+        NoiseComponent comp;
+        comp.kind = fit.shapes[i].kind;
+        comp.weight = w;
+        comp.shape = fit.shapes[i].p;
+        comp.weight_sd = sd_of(kNoiseTerms + static_cast<int>(i));
+        comp.shape_sd = fit.shapes[i].p * sd_of(-1 - static_cast<int>(i));
+        model.components.push_back(comp);
+    }
+    // bounds of unresolved power-law terms: the unconstrained fit of every term at the final weights, and
+    // the curve itself (a term alone cannot exceed the 95 % upper limit of sigma^2 at any point)
+    Fit every = fit;
+    std::vector<int> all_params;
+    for (int j = 0; j < kNoiseTerms; ++j) {
+        every.c[j] = std::max(every.c[j], 1e-300);  // present in the model, at (almost) zero
+        all_params.push_back(j);
+    }
+    for (int q : params)
+        if (q >= kNoiseTerms || q < 0) all_params.push_back(q);
+    const Eigen::MatrixXd raw_all = nf > static_cast<int>(all_params.size()) ? fit_covariance(d, every, all_params, -1, false)
+                                                                             : Eigen::MatrixXd();
+    Eigen::VectorXd c_all, sd_all;
+    if (raw_all.size()) {
+        // the unconstrained optimum, one Gauss-Newton step from the constrained one
+        Eigen::VectorXd score = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(all_params.size()));
+        for (int i = 0; i < nf; ++i) {
+            const double tau = d.tau[static_cast<std::size_t>(k0 + i)];
+            const double V = d.v[static_cast<std::size_t>(k0 + i)] + fit.sm2;
+            const Eigen::RowVectorXd g = model_gradient(every, tau, all_params) / fit.m[i];
+            score += g.transpose() * ((d.s2[static_cast<std::size_t>(k0 + i)] / fit.m[i] - 1.0) / V);
+        }
+        const Eigen::VectorXd step = raw_all * score;
+        c_all.resize(kNoiseTerms);
+        sd_all.resize(kNoiseTerms);
+        for (int j = 0; j < kNoiseTerms; ++j) {
+            c_all[j] = std::max(fit.c[j], 0.0) + step[j];
+            sd_all[j] = std::sqrt(raw_all(j, j) * (j < 2 ? kCorrelationInflation : kLongTauInflation));
+        }
+    }
+    // a term is resolved when it is above 2 standard deviations, also with any one point left out (the
+    // last points of a curve have 1 to 4 degrees of freedom and a skewed distribution)
+    auto significant = [&](int j) {
+        const double sd = sd_of(j);
+        if (!(fit.c[j] > 0.0) || !std::isfinite(sd) || !(fit.c[j] > 2.0 * sd)) return false;
+        Eigen::Index ai = -1;
+        for (std::size_t a = 0; a < params.size(); ++a)
+            if (params[a] == j) ai = static_cast<Eigen::Index>(a);
+        for (int k = 0; k < nf && nf > 2; ++k) {
+            const Eigen::MatrixXd raw = fit_covariance(d, fit, params, k, false);
+            if (raw.size() == 0) return false;
+            // the estimate without point k, one Gauss-Newton step from the full fit
+            const double tau = d.tau[static_cast<std::size_t>(k0 + k)];
+            const double V = d.v[static_cast<std::size_t>(k0 + k)] + fit.sm2;
+            const Eigen::RowVectorXd g = model_gradient(fit, tau, params) / fit.m[k];
+            const double ek = d.s2[static_cast<std::size_t>(k0 + k)] / fit.m[k] - 1.0;
+            const Eigen::VectorXd shift = -raw * g.transpose() * (ek / V);
+            const double fac = j < 2 ? kCorrelationInflation : kLongTauInflation;
+            if (!(fit.c[j] + shift[ai] > 2.0 * std::sqrt(raw(ai, ai) * fac))) return false;
+        }
+        return true;
+    };
+    for (int j = 0; j < kNoiseTerms; ++j) {
+        if (j == 2) continue;
+        const double sd = sd_of(j);
+        const bool res = significant(j);
+        out.resolved(c, j) = res;
+        out.squared(c, j) = fit.c[j] > 0.0 ? fit.c[j] : 0.0;
+        out.squared_sd(c, j) = std::isfinite(sd) ? sd : 0.0;
+        if (res) {
+            out.value(c, j) = std::sqrt(fit.c[j]);
+            out.sigma(c, j) = sd / (2.0 * out.value(c, j));
+            continue;
+        }
+        double bound2 = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < nf; ++i) {
+            const double nu = 2.0 / d.v[static_cast<std::size_t>(k0 + i)];
+            const double upper = d.s2[static_cast<std::size_t>(k0 + i)] * nu / chi2_q05(nu);
+            bound2 = std::min(bound2, upper / noise_basis(j, d.tau[static_cast<std::size_t>(k0 + i)]));
+        }
+        double sd_full = std::numeric_limits<double>::quiet_NaN();
+        if (c_all.size() && c_all.allFinite() && sd_all.allFinite()) {
+            sd_full = sd_all[j];
+            const double fb = std::max(c_all[j], 0.0) + kUpperBoundZ * sd_full;
+            if (std::isfinite(fb) && fb > 0.0) bound2 = std::min(bound2, fb);
+        }
+        out.value(c, j) = std::sqrt(bound2);
+        out.squared_sd(c, j) = std::isfinite(sd_full) && sd_full > 0.0 ? sd_full : bound2;
+        out.sigma(c, j) = std::sqrt(out.squared_sd(c, j));
+    }
+    out.squared(c, 2) = std::max(fit.c[2], 0.0);
+    out.squared_sd(c, 2) = std::isfinite(sd_of(2)) ? sd_of(2) : 0.0;
+    // 5. B from the floor of the model over the range the record supports: the fitted points with at
+    //    least kFloorMinEdf degrees of freedom (the last few rest on a handful of differences)
+    const double lo = d.tau[static_cast<std::size_t>(k0)];
+    double hi = lo;
+    for (int i = 0; i < nf; ++i)
+        if (2.0 / d.v[static_cast<std::size_t>(k0 + i)] >= kFloorMinEdf) hi = d.tau[static_cast<std::size_t>(k0 + i)];
+    if (!(hi > lo)) hi = d.tau.back();
+    double tmin = lo, vmin = fit.model(lo);
+    const int grid = std::max(2, static_cast<int>(std::ceil(std::log10(hi / lo) * 40.0)));
+    for (int i = 1; i <= grid; ++i) {
+        const double t = lo * std::pow(hi / lo, static_cast<double>(i) / grid);
+        const double v = fit.model(t);
+        if (v < vmin) {
+            vmin = v;
+            tmin = t;
+        }
+    }
+    {
+        double a = std::max(lo, tmin / std::pow(hi / lo, 1.0 / grid)), b = std::min(hi, tmin * std::pow(hi / lo, 1.0 / grid));
+        for (int it = 0; it < 40; ++it) {
+            const double x1 = a * std::pow(b / a, 1.0 / 3.0), x2 = a * std::pow(b / a, 2.0 / 3.0);
+            if (fit.model(x1) < fit.model(x2))
+                b = x2;
+            else
+                a = x1;
+        }
+        const double t = std::sqrt(a * b), v = fit.model(t);
+        if (v < vmin) {
+            vmin = v;
+            tmin = t;
+        }
+    }
+    const double ff = flicker_floor_factor();
+    double var_floor = std::numeric_limits<double>::infinity();
+    if (cov.size()) {
+        const Eigen::RowVectorXd g = model_gradient(fit, tmin, params);
+        var_floor = std::max((g * cov * g.transpose())(0, 0), 0.0);
+    }
+    // local log-log slope of the model deviation at the floor (0 at an interior minimum)
+    const double t_up = std::min(hi, tmin * 1.01), t_dn = std::max(lo, tmin / 1.01);
+    const double slope = 0.5 * std::log(fit.model(t_up) / fit.model(t_dn)) / std::log(t_up / t_dn);
+    const double sd_floor = std::sqrt(var_floor);
+    const bool b_res = std::isfinite(sd_floor) && std::abs(slope) <= kFloorSlopeTolerance && vmin > 2.0 * sd_floor;
+    out.resolved(c, 2) = b_res;
+    if (b_res) {
+        out.value(c, 2) = std::sqrt(vmin) / ff;
+        out.sigma(c, 2) = out.value(c, 2) * sd_floor / (2.0 * vmin);
+    } else {
+        // the floor is not reached: the model's lowest value is an upper bound on it (in expectation, as
+        // read_slopes' bounds are); value + 1.645 sigma bounds it at 95 %
+        out.value(c, 2) = std::sqrt(vmin) / ff;
+        out.sigma(c, 2) = std::isfinite(sd_floor) ? out.value(c, 2) * sd_floor / (2.0 * vmin) : out.value(c, 2);
+    }
+    // 6. goodness of fit
+    FitQuality q;
+    q.tau_lo = lo;
+    q.tau_hi = d.tau.back();
+    q.points = nf;
+    q.excluded_short = k0;
+    q.model_error = 0.5 * std::sqrt(fit.sm2);
+    q.floor_tau = tmin;
+    double chi2 = 0.0;
+    q.adequate = true;
+    for (int i = 0; i < nf; ++i) {
+        const double s2 = d.s2[static_cast<std::size_t>(k0 + i)], v = d.v[static_cast<std::size_t>(k0 + i)];
+        const double e = s2 / fit.m[i] - 1.0;
+        chi2 += e * e / v;
+        const double rel = std::abs(std::sqrt(fit.m[i] / s2) - 1.0);
+        const double zs = std::abs(std::log(fit.m[i] / s2)) / std::sqrt(v);
+        if (rel > q.worst_rel) {
+            q.worst_rel = rel;
+            q.worst_tau = d.tau[static_cast<std::size_t>(k0 + i)];
+        }
+        q.worst_sigma = std::max(q.worst_sigma, zs);
+        if (rel > 0.15 && zs > 3.0) q.adequate = false;
+    }
+    q.chi2_dof = chi2 / std::max(1, nf - fit.parameters() + (fit.sm2 > 0.0 ? 1 : 0));
+    out.quality[static_cast<std::size_t>(c)] = q;
+    out.models[static_cast<std::size_t>(c)] = model;
+}
+
+}  // namespace detail
+
+ALLANINS_INLINE NoiseCoefficients fit_noise(const AllanResult& r, const ConfidenceResult& ci, const NoiseFitOptions& opt) {
+    detail::check_fit_input(r, ci);
+    ALLANINS_CHECK(opt.iterations >= 1, "iterations must be >= 1, got ", opt.iterations);
+    ALLANINS_CHECK(opt.max_gauss_markov >= 0 && opt.max_sinusoids >= 0, "the numbers of components must be >= 0");
+    const Eigen::Index M = r.dev.rows(), C = r.dev.cols();
+    NoiseCoefficients out;
+    out.fitted = true;
+    out.value.setZero(C, kNoiseTerms);
+    out.sigma.setZero(C, kNoiseTerms);
+    out.resolved.setConstant(C, kNoiseTerms, false);
+    out.squared.setZero(C, kNoiseTerms);
+    out.squared_sd.setZero(C, kNoiseTerms);
+    out.models.resize(static_cast<std::size_t>(C));
+    out.quality.resize(static_cast<std::size_t>(C));
+    std::vector<detail::FitPoints> pts(static_cast<std::size_t>(C));
+    const bool monotone = ci.alpha.rows() == M && ci.alpha.cols() == C;
+    for (Eigen::Index c = 0; c < C; ++c) {
+        auto& d = pts[static_cast<std::size_t>(c)];
+        int a_prev = 2;
+        for (Eigen::Index k = 0; k < M; ++k) {
+            const double tau = r.taus[k], dv = r.dev(k, c);
+            double e = ci.edf(k, c);
+            if (monotone) {
+                // the noise type may only get redder with tau (see the design note)
+                a_prev = std::min(a_prev, ci.alpha(k, c));
+                if (a_prev != ci.alpha(k, c)) e = edf(r.statistic, a_prev, r.m[static_cast<std::size_t>(k)], r.n_phase);
+            }
+            if (tau >= opt.tau_min && tau <= opt.tau_max && std::isfinite(dv) && dv > 0.0 && std::isfinite(e) && e > 0.0) {
+                d.tau.push_back(tau);
+                d.s2.push_back(dv * dv);
+                d.v.push_back(2.0 / e);
+            }
+        }
+        ALLANINS_CHECK(!d.tau.empty(), "channel ", c, " has no usable point between tau = ", opt.tau_min, " and ",
+                       opt.tau_max, " s");
+    }
+    std::vector<std::string> errors(static_cast<std::size_t>(C));
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(dynamic) if (C > 1)
+#endif
+    for (Eigen::Index c = 0; c < C; ++c) {
+        try {
+            detail::fit_channel(pts[static_cast<std::size_t>(c)], r.tau0, opt, c, out);
+        } catch (const std::exception& ex) {
+            errors[static_cast<std::size_t>(c)] = ex.what();
+        }
+    }
+    for (const auto& e : errors) ALLANINS_CHECK(e.empty(), e);
+    return out;
+}
+
+ALLANINS_INLINE NoiseCoefficients read_slopes(const AllanResult& r, const ConfidenceResult& ci, double min_edf) {
+    detail::check_fit_input(r, ci);
+    const Eigen::Index C = r.dev.cols();
+    NoiseCoefficients out;
+    out.value.setZero(C, kNoiseTerms);
+    out.sigma.setZero(C, kNoiseTerms);
+    out.resolved.setConstant(C, kNoiseTerms, false);
+    out.squared.setZero(C, kNoiseTerms);
+    out.squared_sd.setZero(C, kNoiseTerms);
+    out.models.resize(static_cast<std::size_t>(C));
+    const double slope_of[kNoiseTerms] = {-1.0, -0.5, 0.0, 0.5, 1.0};
+    const double floor_factor = flicker_floor_factor();  // 0.6643
+    for (Eigen::Index c = 0; c < C; ++c) {
+        std::vector<Eigen::Index> use;
+        for (Eigen::Index k = 0; k < r.dev.rows(); ++k) {
+            ALLANINS_CHECK(r.dev(k, c) > 0.0 && std::isfinite(r.dev(k, c)), "channel ", c, " has deviation ",
+                           r.dev(k, c), " at tau = ", r.taus[k], " s");
+            if (ci.edf(k, c) >= min_edf) use.push_back(k);
+        }
+        const auto M = static_cast<Eigen::Index>(use.size());
+        ALLANINS_CHECK(M >= 3, "reading slopes needs at least 3 taus with edf >= ", min_edf, ", channel ", c,
+                       " has ", M);
+        Eigen::VectorXd lt(M), ls(M), slope(M), tau(M), dev(M), nu(M);
+        for (Eigen::Index i = 0; i < M; ++i) {
+            const Eigen::Index k = use[static_cast<std::size_t>(i)];
+            tau[i] = r.taus[k];
+            dev[i] = r.dev(k, c);
+            nu[i] = ci.edf(k, c);
+            lt[i] = std::log(tau[i]);
+            ls[i] = std::log(dev[i]);
+        }
+        for (Eigen::Index k = 0; k < M; ++k) {
+            const Eigen::Index a = std::max<Eigen::Index>(k - 1, 0), b = std::min<Eigen::Index>(k + 1, M - 1);
+            slope[k] = (ls[b] - ls[a]) / (lt[b] - lt[a]);
+        }
+        for (int j = 0; j < kNoiseTerms; ++j) {
+            if (j == 2) {
+                Eigen::Index kmin = 0;
+                dev.minCoeff(&kmin);
+                out.value(c, 2) = dev[kmin] / floor_factor;
+                out.sigma(c, 2) = out.value(c, 2) / std::sqrt(2.0 * nu[kmin]);
+                out.resolved(c, 2) = kmin > 0 && kmin < M - 1 && std::abs(slope[kmin]) <= kSlopeTolerance;
+                continue;
+            }
+            // log of the coefficient each point implies for term j: X = sigma(tau) * g(tau)
+            auto implied = [&](Eigen::Index k) {
+                const double t = tau[k];
+                switch (j) {
+                    case 0: return ls[k] + std::log(t / std::sqrt(3.0));
+                    case 1: return ls[k] + 0.5 * std::log(t);
+                    case 3: return ls[k] + 0.5 * std::log(3.0 / t);
+                    default: return ls[k] + std::log(std::sqrt(2.0) / t);
+                }
+            };
+            double wsum = 0.0, lsum = 0.0, wbest = 0.0;
+            for (Eigen::Index k = 0; k < M; ++k)
+                if (std::abs(slope[k] - slope_of[j]) <= kSlopeTolerance) {
+                    const double w = 2.0 * nu[k];
+                    wsum += w;
+                    lsum += w * implied(k);
+                    wbest = std::max(wbest, w);
+                }
+            if (wsum > 0.0) {
+                out.value(c, j) = std::exp(lsum / wsum);
+                out.sigma(c, j) = out.value(c, j) / std::sqrt(wbest);
+                out.resolved(c, j) = true;
+            } else {
+                Eigen::Index kbest = 0;
+                double lbest = std::numeric_limits<double>::infinity();
+                for (Eigen::Index k = 0; k < M; ++k)
+                    if (implied(k) < lbest) {
+                        lbest = implied(k);
+                        kbest = k;
+                    }
+                out.value(c, j) = std::exp(lbest);
+                out.sigma(c, j) = out.value(c, j) / std::sqrt(2.0 * nu[kbest]);
+            }
+        }
+        for (int j = 0; j < kNoiseTerms; ++j) {
+            out.squared(c, j) = out.value(c, j) * out.value(c, j);
+            // the model drawn from the reading: its resolved terms
+            out.models[static_cast<std::size_t>(c)].power[j] = out.resolved(c, j) ? out.squared(c, j) : 0.0;
+        }
+    }
+    return out;
+}
+
+}  // namespace allanins
