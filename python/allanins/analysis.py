@@ -432,9 +432,9 @@ class Analysis:
         return self.simulation
 
 
-def _psd_of_longest(data, used, rate, kind):
-    """Welch PSD of the longest segment (at most its first 2^23 samples) in rate units (None without the
-    spectral part or under 4096 samples)."""
+def _psd_of_longest(x, used, rate, kind):
+    """Welch PSD of one channel's longest segment (at most its first 2^23 samples) in rate units (None
+    without the spectral part or under 4096 samples)."""
     import allanins
 
     if not hasattr(allanins, "psd"):
@@ -442,10 +442,32 @@ def _psd_of_longest(data, used, rate, kind):
     a, b = max(used, key=lambda s: s[1] - s[0])
     if b - a < 4096:
         return None
-    x = data[a:min(b, a + (1 << 23))]  # a cross-check: the first 8.4e6 samples are plenty, and bound the memory
+    x = x[a:min(b, a + (1 << 23))]  # a cross-check: the first 8.4e6 samples are plenty, and bound the memory
     if kind == "increment":
         x = x * rate  # increments per tick -> rates
     return allanins.psd(np.ascontiguousarray(x, dtype=np.float64), rate)
+
+
+def _stack_psd(parts):
+    """One PsdResult (F x C) from per-channel results (None when any is None)."""
+    if not parts or any(p is None for p in parts):
+        return None
+    from .spectral import PsdResult
+
+    p0 = parts[0]
+    return PsdResult(freq=p0.freq, psd=np.column_stack([np.asarray(p.psd).reshape(len(p0.freq)) for p in parts]),
+                     segment_length=p0.segment_length, segments=p0.segments, resolution=p0.resolution, enbw=p0.enbw)
+
+
+def _fits_in_memory(path: str, share: float = 0.5) -> bool:
+    """Whether a .npy's samples as float64 take less than ``share`` of the memory available now."""
+    try:
+        arr = np.load(path, mmap_mode="r", allow_pickle=False)
+        need = float(np.prod(arr.shape)) * 8.0
+        avail = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return True  # the reader reports what is wrong with the file
+    return need < share * avail
 
 
 def _psd_white_check(res, rate, fit, names, sensors) -> list:
@@ -474,7 +496,7 @@ def analyze(source, *, rate: Optional[float] = None, gyro=None, accel=None, time
             sensors: Union[str, Sequence[str], None] = None, names: Optional[Sequence[str]] = None,
             gaps: str = "split", gap_factor: float = 1.5, confidence: float = 0.683, tau_min: float = 0.0,
             tau_max: float = float("inf"), simulate: int = 20, seed: Optional[int] = None,
-            progress=None) -> Analysis:
+            progress=None, low_memory: Optional[bool] = None) -> Analysis:
     """The whole analysis of a static IMU recording.
 
     Parameters
@@ -505,6 +527,12 @@ def analyze(source, *, rate: Optional[float] = None, gyro=None, accel=None, time
         Seed of the simulation check.
     progress : bool or allanins.progress.Progress
         Progress on stderr (default: none).
+    low_memory : bool, optional
+        For a ``.npy`` file: read it one channel at a time (:func:`allanins.io.open_channels`) instead of
+        whole. Default: when its samples would take more than half of the memory available. Either way
+        the Allan deviation runs one channel at a time on a contiguous channel; peak memory is then the
+        record's float64 block (not with ``low_memory``), its time column, and one channel's phase record
+        (``allanins._core`` integrates a channel into n + 1 doubles).
 
     Raises
     ------
@@ -528,11 +556,16 @@ def analyze(source, *, rate: Optional[float] = None, gyro=None, accel=None, time
     if isinstance(source, (str, os.PathLike)):
         path = os.fspath(source)
         prog.start(f"reading {os.path.basename(path.rstrip('/'))}")
-        rec = io.load(path, gyro=gyro, accel=accel, time=time, gyro_unit=gyro_unit, accel_unit=accel_unit,
-                      kind=kind, rate=rate, time_unit=time_unit, topic=topic, stamp=stamp, progress=prog.update)
+        kw = dict(gyro=gyro, accel=accel, time=time, gyro_unit=gyro_unit, accel_unit=accel_unit, kind=kind,
+                  rate=rate, time_unit=time_unit)
+        if path.lower().endswith(".npy") and os.path.isfile(path) and (
+                low_memory or (low_memory is None and not _fits_in_memory(path))):
+            rec = io.open_channels(path, **{k: v for k, v in kw.items() if v is not None})
+        else:
+            rec = io.load(path, topic=topic, stamp=stamp, progress=prog.update, **kw)
         prog.done(f"({rec.n} samples)")
         file = os.path.abspath(path)
-    elif isinstance(source, io.ImuRecord):
+    elif isinstance(source, (io.ImuRecord, io.ChannelRecord)):
         rec = source
     else:
         rec = io.record_from_array(source, rate=rate, kind=kind or "rate", sensors=sensors, names=names)
@@ -548,16 +581,23 @@ def analyze(source, *, rate: Optional[float] = None, gyro=None, accel=None, time
                             f"use --gaps split to analyse the contiguous segments")
         if gaps == "split":
             segments = io.contiguous_segments(timing)
-    data, chan_names, chan_sensors = rec.channels()
+    chan_names, chan_sensors = list(rec.names), list(rec.sensors)
     prog.start("Allan deviation with intervals")
-    r, used = io.oadev_segments(data, segments, timing.rate, rec.kind, confidence=confidence)
+    parts, psds, used = [], [], segments
+    for c in range(rec.channel_count):  # one channel at a time, each contiguous: read in place
+        x = rec.column(c)
+        rc, used = io.oadev_segments(x, segments, timing.rate, rec.kind, confidence=confidence)
+        parts.append(rc)
+        psds.append(_psd_of_longest(x, used, timing.rate, rec.kind))
+        del x
+        prog.update((c + 1) / rec.channel_count)
+    r = io.stack_channels(parts)
     prog.done()
     prog.start("fitting the noise terms")
     fit = fit_noise(r, sensors=chan_sensors, tau_min=tau_min, tau_max=tau_max)
     slopes = read_slopes(r, sensors=chan_sensors)
     prog.done()
-    psd_res = _psd_of_longest(data, used, timing.rate, rec.kind)
-    del data
+    psd_res = _stack_psd(psds)
     a = Analysis(source=rec.source, file=file, kind=rec.kind, names=list(chan_names), sensors=list(chan_sensors),
                  topic=rec.topic, n=rec.n, notes=list(rec.notes), timing=timing, gaps=gaps, segments=list(used),
                  skipped=len(segments) - len(used), allan=r, fit=fit, slopes=slopes, psd=psd_res,

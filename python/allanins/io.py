@@ -16,6 +16,7 @@ not gaps, relative to the period. Non-increasing times are an error, never silen
 """
 from __future__ import annotations
 
+import itertools
 import math
 import os
 import re
@@ -25,7 +26,8 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["ImuRecord", "Timing", "parse_unit", "unit_to_si", "read_csv", "read_npy", "read_npz", "read_rosbag",
+__all__ = ["ImuRecord", "ChannelRecord", "Timing", "parse_unit", "unit_to_si", "read_csv", "csv_to_npy", "open_channels",
+           "read_npy", "read_npz", "read_rosbag", "stack_channels",
            "load", "record_from_array", "read_trajectory", "check_timing", "contiguous_segments", "oadev_segments", "GYRO_RATE", "GYRO_INCREMENT", "ACCEL_RATE",
            "ACCEL_INCREMENT"]
 
@@ -194,8 +196,9 @@ class ImuRecord:
     source: str = ""
     topic: Optional[str] = None
     notes: List[str] = field(default_factory=list)
-    #: accelerometers then gyros as one C-ordered n x C array, when ``accel`` and ``gyro`` are views of it
-    #: (the readers build it once, so that :meth:`channels` needs no copy of a large record)
+    #: accelerometers then gyros as one n x C float64 array, when ``accel`` and ``gyro`` are views of it.
+    #: The readers store it channel by channel (each column contiguous), so that :meth:`column` and the
+    #: Allan deviation read a channel in place, without a copy of a large record.
     block: Optional[np.ndarray] = field(default=None, repr=False)
 
     @property
@@ -204,6 +207,32 @@ class ImuRecord:
             if a is not None:
                 return int(a.shape[0])
         return 0
+
+    @property
+    def names(self) -> List[str]:
+        """Channel names, accelerometers first."""
+        return self.accel_names + self.gyro_names
+
+    @property
+    def sensors(self) -> List[str]:
+        """"accel" / "gyro" per channel, accelerometers first."""
+        na = 0 if self.accel is None else self.accel.shape[1]
+        ng = 0 if self.gyro is None else self.gyro.shape[1]
+        return ["accel"] * na + ["gyro"] * ng
+
+    @property
+    def channel_count(self) -> int:
+        return len(self.sensors)
+
+    def column(self, c: int) -> np.ndarray:
+        """Channel c (accelerometers first) as a contiguous float64 array (n,): a view of the record when
+        its column is contiguous (the readers' records), else a copy of that one channel."""
+        if self.block is not None:
+            x = self.block[:, c]
+        else:
+            na = 0 if self.accel is None else self.accel.shape[1]
+            x = self.accel[:, c] if c < na else self.gyro[:, c - na]
+        return np.ascontiguousarray(x, dtype=np.float64)
 
     def channels(self) -> Tuple[np.ndarray, List[str], List[str]]:
         """(n x C data: accelerometers then gyros, channel names, sensor of each channel)."""
@@ -226,23 +255,30 @@ class ImuRecord:
 _TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
 
 
-def _scale_time(t: np.ndarray, unit: str, rate: Optional[float], header_unit: Optional[str]) -> Tuple[np.ndarray, str]:
+def _time_factor(t: np.ndarray, unit: str, rate: Optional[float], header_unit: Optional[str]) -> Tuple[float, str]:
+    """(factor to seconds, unit) of times in the file's unit: as given, as the header says, or guessed
+    from the median step of the first 2^20 steps (and the rate, when given)."""
     if unit != "auto":
         if unit not in _TIME_UNITS:
             raise ValueError(f"unknown time unit {unit!r}: use s, ms, us, ns or auto")
-        return t * _TIME_UNITS[unit], unit
+        return _TIME_UNITS[unit], unit
     if header_unit in _TIME_UNITS:
-        return t * _TIME_UNITS[header_unit], header_unit
-    d = np.diff(t)
+        return _TIME_UNITS[header_unit], header_unit
+    d = np.diff(t[:(1 << 20) + 1])
     d = d[d > 0]
     if d.size == 0:
-        return t, "s"
+        return 1.0, "s"
     step = float(np.median(d))
     if rate:
         best = min(_TIME_UNITS, key=lambda u: abs(math.log(step * _TIME_UNITS[u] * rate)))
     else:
         best = "s" if step < 1.0 else "ms" if step < 1e3 else "us" if step < 1e6 else "ns"
-    return t * _TIME_UNITS[best], best
+    return _TIME_UNITS[best], best
+
+
+def _scale_time(t: np.ndarray, unit: str, rate: Optional[float], header_unit: Optional[str]) -> Tuple[np.ndarray, str]:
+    f, u = _time_factor(t, unit, rate, header_unit)
+    return t * f, u
 
 
 def _split_names(spec) -> Optional[List[str]]:
@@ -304,40 +340,9 @@ def _auto(header: List[str], what: str) -> Optional[List[str]]:
     return None
 
 
-def read_csv(path: str, *, gyro=None, accel=None, time=None, gyro_unit: Optional[str] = None,
-             accel_unit: Optional[str] = None, kind: Optional[str] = None, rate: Optional[float] = None,
-             time_unit: str = "auto", progress=None) -> ImuRecord:
-    """Read a delimited text file with one header row (comma, semicolon, tab or spaces).
-
-    The data are parsed by polars (the optional ``allanins[csv]`` extra; about 3x numpy's speed) in
-    blocks of 64 MB, calling ``progress(fraction)`` after each; without polars, for space-delimited
-    files, and whenever polars stumbles (a malformed line, an empty field, a comment inside the data),
-    by ``numpy.loadtxt``, which then names the first bad line. Integer timestamps are read exactly
-    (int64), decimal ones as float64.
-
-    Parameters
-    ----------
-    path : str
-    gyro, accel : "gx,gy,gz" or list of column names (or 0-based indices), optional
-        Default: recognised names (gx/gy/gz, gyro_x..., EuRoC's w_RS_S_x..., ax/ay/az, acc_x...).
-    time : column name, optional
-        Timestamps (default: a column named t, time or timestamp if there is one).
-    gyro_unit, accel_unit : str
-        Units of the gyro and accelerometer columns (required for each sensor read, unless the header
-        gives them in brackets, as EuRoC's ``w_RS_S_x [rad s^-1]``).
-    kind : {"rate", "increment"}, optional
-        Implied by the units; when given it must agree with them.
-    rate : float, optional
-        Nominal sample rate, Hz (needed without a time column).
-    time_unit : {"auto", "s", "ms", "us", "ns"}
-
-    Raises
-    ------
-    ValueError
-        naming the file, the line and the column of the first problem: an empty file, a header only, a
-        wrong delimiter, a column chosen twice or named twice in the header, a truncated or short line,
-        text, an empty field or a NaN in a chosen column, a duplicate timestamp or a time reset.
-    """
+def _csv_plan(path: str, gyro, accel, time):
+    """(delimiter, lines before the data, header names, header units, gyro, accel and time column
+    indices) of a delimited text file, with the errors read_csv documents."""
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
     with open(path, "r", encoding="utf-8-sig", errors="replace") as fh:
@@ -376,34 +381,182 @@ def read_csv(path: str, *, gyro=None, accel=None, time=None, gyro_unit: Optional
     ai = _find(header, anames, "the accelerometers", path) if anames else []
     ti = _find(header, [tname], "the time", path)[0] if tname else None
     _check_distinct(path, header, gi, ai, ti, header_line=skip)
-    cols = ai + gi + ([ti] if ti is not None else [])  # accelerometers first, as the record's channels
+    return delim, skip, header, header_units, gi, ai, ti
+
+
+def read_csv(path: str, *, gyro=None, accel=None, time=None, gyro_unit: Optional[str] = None,
+             accel_unit: Optional[str] = None, kind: Optional[str] = None, rate: Optional[float] = None,
+             time_unit: str = "auto", progress=None) -> ImuRecord:
+    """Read a delimited text file with one header row (comma, semicolon, tab or spaces).
+
+    The data are parsed by polars (the optional ``allanins[csv]`` extra; about 3x numpy's speed) in
+    blocks of 64 MB, calling ``progress(fraction)`` after each; without polars, for space-delimited
+    files, and whenever polars stumbles (a malformed line, an empty field, a comment inside the data),
+    by ``numpy.loadtxt``, which then names the first bad line. Integer timestamps are read exactly
+    (int64), decimal ones as float64.
+
+    Parameters
+    ----------
+    path : str
+    gyro, accel : "gx,gy,gz" or list of column names (or 0-based indices), optional
+        Default: recognised names (gx/gy/gz, gyro_x..., EuRoC's w_RS_S_x..., ax/ay/az, acc_x...).
+    time : column name, optional
+        Timestamps (default: a column named t, time or timestamp if there is one).
+    gyro_unit, accel_unit : str
+        Units of the gyro and accelerometer columns (required for each sensor read, unless the header
+        gives them in brackets, as EuRoC's ``w_RS_S_x [rad s^-1]``).
+    kind : {"rate", "increment"}, optional
+        Implied by the units; when given it must agree with them.
+    rate : float, optional
+        Nominal sample rate, Hz (needed without a time column).
+    time_unit : {"auto", "s", "ms", "us", "ns"}
+
+    Raises
+    ------
+    ValueError
+        naming the file, the line and the column of the first problem: an empty file, a header only, a
+        wrong delimiter, a column chosen twice or named twice in the header, a truncated or short line,
+        text, an empty field or a NaN in a chosen column, a duplicate timestamp or a time reset.
+    """
+    delim, skip, header, header_units, gi, ai, ti = _csv_plan(path, gyro, accel, time)
+    cols = ai + gi  # accelerometers first, as the record's channels
     na, ng = len(ai), len(gi)
-    body = _Body(path, delim, skip, header, cols, ti)
-    fast = _read_csv_fast(path, delim, skip, len(header), cols[:na + ng], ti, progress) \
-        if CSV_ENGINE != "numpy" else None
-    if fast is not None:
-        data, t_long = fast  # the channels, and the times apart
-    else:
-        data, t_long = _read_csv_numpy(path, delim, skip, cols, ti, body)
-        data = np.ascontiguousarray(data[:, :na + ng])
+    body = _Body(path, delim, skip, header, cols + ([ti] if ti is not None else []), ti)
+    blk, bpr = _read_csv_columns(path, delim, skip, len(header), cols, ti, body, progress)
+    data, t_rel = blk.data, blk.t  # n x C, each channel contiguous; times relative to the first, file units
     if data.shape[0] == 0:
         raise ValueError(f"{path}: no data rows after the header (line {skip})")
     # loadtxt reads nan, reads only the chosen columns of a short last line and does not look at the
     # order of the times: those are found here, then located line by line.
-    nonfinite = ~np.isfinite(data).all(axis=1)
-    if t_long is not None:
-        nonfinite |= ~np.isfinite(t_long)
-    backwards = np.diff(t_long) <= 0 if t_long is not None else np.zeros(0, bool)
-    if nonfinite.any() or backwards.any() or body.last_line_is_short():
+    bad_row = _first_nonfinite_row(data)
+    if t_rel is not None:
+        bt = _first_nonfinite_row(t_rel[:, None])
+        bad_row = bt if bad_row < 0 else (bad_row if bt < 0 else min(bad_row, bt))
+    back = _first_nonincreasing(t_rel) if t_rel is not None else -1
+    if bad_row >= 0 or back >= 0 or body.last_line_is_short():
         # the first row the checks above found; the lines before it only need counting
-        found = [int(np.argmax(nonfinite))] if nonfinite.any() else []
-        found += [int(np.argmax(backwards)) + 1] if backwards.any() else []
+        found = [r for r in (bad_row, back) if r >= 0]
         body.raise_first_problem(start=min(found, default=data.shape[0] - 1))
-        bad = ~np.isfinite(data if t_long is None else np.column_stack([data, np.asarray(t_long, np.float64)]))
-        if bad.any():
-            r, c = np.argwhere(bad)[0]
-            raise ValueError(f"{path}: non-finite value in column {header[cols[c]]!r} at data row {r + 1}")
+        if bad_row >= 0:
+            c = next(j for j in range(data.shape[1]) if not np.isfinite(data[bad_row, j])) \
+                if not (t_rel is not None and not np.isfinite(t_rel[bad_row])) else None
+            name = header[cols[c]] if c is not None else header[ti]
+            raise ValueError(f"{path}: non-finite value in column {name!r} at data row {bad_row + 1}")
 
+    fa, fg, kind = _csv_units(path, header, header_units, gi, ai, gyro_unit, accel_unit, kind)
+    for j in range(na + ng):  # to SI in place, channel by channel: the record's arrays are views of one block
+        f = fa if j < na else fg
+        if f != 1.0:
+            data[:, j] *= f
+    a = data[:, :na] if ai else None
+    g = data[:, na:] if gi else None
+    t = None
+    notes = []
+    if ti is not None:
+        f, tu = _time_factor(t_rel, time_unit, rate, _norm_header_unit(header_units.get(header[ti])))
+        t = t_rel
+        if f != 1.0:
+            t *= f
+        if time_unit == "auto":
+            notes.append(f"time column {header[ti]!r} read in {tu}")
+    return ImuRecord(gyro=g, accel=a, kind=kind, t=t, rate=rate, gyro_names=[header[i] for i in gi],
+                     accel_names=[header[i] for i in ai], source=path, notes=notes, block=data)
+
+
+def csv_to_npy(path: str, out: str, *, gyro=None, accel=None, time=None, gyro_unit: Optional[str] = None,
+               accel_unit: Optional[str] = None, kind: Optional[str] = None, rate: Optional[float] = None,
+               time_unit: str = "auto", progress=None) -> dict:
+    """Convert a CSV recording (as :func:`read_csv` reads it) into a ``.npy`` of its channels in SI, for
+    records larger than memory: read in batches, written in batches, in bounded memory (a batch of rows
+    and the file's page cache).
+
+    The file is float64 in Fortran order (each channel contiguous): the time in s since the first
+    sample when there is a time column, then the accelerometers (m/s^2, or m/s per tick), then the gyros
+    (rad/s, or rad per tick). :func:`open_channels` then reads it one channel at a time, and
+    :func:`read_npy` / :func:`allanins.analyze` with the returned keywords read it whole.
+
+    Returns
+    -------
+    dict
+        The keywords that read ``out`` back (``gyro``, ``accel``, ``time`` as column indices, the SI
+        units, ``kind``, ``rate``), plus ``rows`` and ``columns`` (names in the file's order).
+
+    Raises
+    ------
+    ValueError
+        As :func:`read_csv`, naming the file, line and column of the first problem; ``out`` is then removed.
+    """
+    from .columns import NpyColumnWriter
+
+    delim, skip, header, header_units, gi, ai, ti = _csv_plan(path, gyro, accel, time)
+    fa, fg, kind = _csv_units(path, header, header_units, gi, ai, gyro_unit, accel_unit, kind)
+    cols = ai + gi
+    na = len(ai)
+    body = _Body(path, delim, skip, header, cols + ([ti] if ti is not None else []), ti)
+    sample, bpr = _sample_lines(path, skip)
+    size = max(os.path.getsize(path), 1)
+    capacity = int(size / max(bpr, 1.0) * 1.1) + 1024
+    width = (1 if ti is not None else 0) + len(cols)
+    header_unit = _norm_header_unit(header_units.get(header[ti])) if ti is not None else None
+
+    def run(make):
+        w = NpyColumnWriter(out, width, capacity)
+        try:
+            tf, last = None, None
+            for data, t in make():
+                for j in range(len(data)):
+                    f = fa if j < na else fg
+                    bad = _first_nonfinite_row(data[j][:, None])
+                    if bad >= 0:
+                        body.raise_first_problem(start=max(w.rows + bad - 1, 0))
+                        raise ValueError(f"{path}: non-finite value in column {header[cols[j]]!r} at data row "
+                                         f"{w.rows + bad + 1}")
+                    if f != 1.0:
+                        data[j] = data[j] * f
+                if t is not None:
+                    if tf is None:
+                        tf, _u = _time_factor(t, time_unit, rate, header_unit)
+                    joined = t if last is None else np.concatenate([[last], t])
+                    back = _first_nonincreasing(joined) if np.isfinite(joined).all() else 0
+                    if back >= 0:
+                        body.raise_first_problem(start=max(w.rows - 1, 0))
+                        raise ValueError(f"{path}: the time does not increase near data row {w.rows + 1}")
+                    last = t[-1]
+                    data = [t * tf] + list(data)
+                w.append(data)
+                if progress is not None:
+                    progress(min(1.0, w.rows * bpr / size))
+            if w.rows == 0:
+                raise ValueError(f"{path}: no data rows after the header (line {skip})")
+            if body.last_line_is_short():
+                body.raise_first_problem(start=max(w.rows - 1, 0))
+            w.close()
+            return w.rows
+        except BaseException:
+            w.abort()
+            raise
+
+    rows = None
+    if CSV_ENGINE != "numpy" and delim is not None and len(delim) == 1:
+        try:
+            rows = run(lambda: _polars_batches(path, delim, skip, len(header), cols, ti, sample))
+        except _Fallback:
+            rows = None
+    if rows is None:
+        rows = run(lambda: _numpy_batches(path, delim, skip, cols, ti, body))
+    if progress is not None:
+        progress(1.0)
+    off = 1 if ti is not None else 0
+    names = (["t"] if ti is not None else []) + [header[i] for i in cols]
+    si = {"rate": ("rad/s", "m/s^2"), "increment": ("rad", "m/s")}[kind]
+    return {"gyro": ",".join(str(off + na + k) for k in range(len(gi))) or None,
+            "accel": ",".join(str(off + k) for k in range(na)) or None, "time": "0" if ti is not None else None,
+            "gyro_unit": si[0] if gi else None, "accel_unit": si[1] if ai else None, "kind": kind, "rate": rate,
+            "time_unit": "s", "rows": rows, "columns": names}
+
+
+def _csv_units(path, header, header_units, gi, ai, gyro_unit, accel_unit, kind):
+    """(accelerometer SI factor, gyro SI factor, kind) from the given units or the header's brackets."""
     def unit_of(idx, given, sensor):
         if given:
             return given
@@ -413,125 +566,208 @@ def read_csv(path: str, *, gyro=None, accel=None, time=None, gyro_unit: Optional
         opt = "--gyro-unit" if sensor == "gyro" else "--accel-unit"
         raise ValueError(f"{path}: give the unit of the {sensor} columns ({opt})")
 
-    g = a = None
-    kinds = []
+    kinds, fa, fg = [], 1.0, 1.0
     if gi:
         gu = unit_of(gi, gyro_unit, "gyro")
-        f, k = _data_unit(gu, "gyro")
-        kinds.append(("gyro", gu, k, f))
+        fg, k = _data_unit(gu, "gyro")
+        kinds.append(("gyro", gu, k))
     if ai:
         au = unit_of(ai, accel_unit, "accel")
-        f, k = _data_unit(au, "accel")
-        kinds.append(("accel", au, k, f))
-    kind = _agree_kind([x[:3] for x in kinds], kind)
-    for sensor, _u, _k, f in kinds:  # to SI in place: the record's arrays are views of one block
-        part = data[:, :na] if sensor == "accel" else data[:, na:]
-        if f != 1.0:
-            part *= f
-    a = data[:, :na] if ai else None
-    g = data[:, na:] if gi else None
-    t = None
-    notes = []
-    if ti is not None:
-        t_raw = np.asarray(t_long - t_long[0], dtype=np.float64)
-        t, tu = _scale_time(t_raw, time_unit, rate, _norm_header_unit(header_units.get(header[ti])))
-        if time_unit == "auto":
-            notes.append(f"time column {header[ti]!r} read in {tu}")
-    return ImuRecord(gyro=g, accel=a, kind=kind, t=t, rate=rate, gyro_names=[header[i] for i in gi],
-                     accel_names=[header[i] for i in ai], source=path, notes=notes, block=data)
+        fa, k = _data_unit(au, "accel")
+        kinds.append(("accel", au, k))
+    return fa, fg, _agree_kind(kinds, kind)
 
 
+class _Fallback(Exception):
+    """The fast reader cannot read this file as it is: the numpy reader reads it and names any problem."""
 
-def _read_csv_fast(path, delim, skip, width, cols, ti, progress, block_size: int = 64 << 20):
-    """(data rows x len(cols) float64, times int64 / float64 or None) through polars, block by block;
-    None when polars is not installed, the delimiter is whitespace, or anything looks odd (a parse
-    error, a missing value): the numpy reader then reads the file and names the problem."""
-    if delim is None or len(delim) != 1:
-        return None
-    try:
-        import polars as pl
-    except ImportError:
-        return None
-    size = max(os.path.getsize(path), 1)
-    names = [f"c{i}" for i in range(width)]
+
+def _sample_lines(path: str, skip: int, limit: int = 2000) -> Tuple[List[bytes], float]:
+    """Up to ``limit`` data lines after the header (comments and blank lines left out), and the mean
+    bytes per line of the file's start and of its middle (the smaller: an estimate of the row count
+    that errs high)."""
+    def data_lines(fh, first_partial):
+        out = []
+        if first_partial:
+            fh.readline()
+        for raw in fh:
+            s = raw.strip()
+            if s and not s.startswith(b"#"):
+                out.append(raw)
+                if len(out) >= limit:
+                    break
+        return out
+
+    size = os.path.getsize(path)
     with open(path, "rb") as fh:
         for _ in range(skip):
             fh.readline()
-        first, pos_line = b"", skip - 1
-        while not first.strip():  # the first data line decides the time column's type
-            pos = fh.tell()
-            first = fh.readline()
-            pos_line += 1
-            if not first:
-                break
-        fh.seek(pos)
-        t_int, t_dec = False, None
-        if ti is not None and first.strip():
-            fields = first.decode("utf-8", "replace").strip().split(delim)
-            cell = fields[ti].strip() if len(fields) > ti else ""
-            t_int = re.fullmatch(r"[-+]?\d+", cell) is not None
-            mt = re.fullmatch(r"[-+]?\d+\.(\d+)", cell)
-            if mt:  # float64 keeps these decimals of this magnitude: parse as float, round the differences
-                d = len(mt.group(1))
-                if abs(float(cell)) * 2.0 ** -52 < 0.1 * 10.0 ** -d:
-                    t_dec = d
-        schema = {nm: pl.String for nm in names}
-        for i in cols:
-            schema[names[i]] = pl.Float64
-        if ti is not None:  # integers exactly; decimals as floats when float64 holds their digits, else as text
-            schema[names[ti]] = pl.Int64 if t_int else pl.Float64 if t_dec is not None else pl.String
-        t_ref = None  # a decimal time column's first (integer part, fraction in ns)
-        out = tout = None
-        row = 0
-        whole = False  # (letting polars read a one-block file by its path was no faster here, and skips lines its own way)
-        df_done = False
-        while True:
-            buf = b"" if whole else fh.read(block_size)
-            if not whole and not buf:
-                break
-            if whole and df_done:
-                break
-            df_done = True
-            if buf and not buf.endswith(b"\n"):
-                buf += fh.readline()
-            try:
-                df = pl.read_csv(path if whole else buf, skip_rows=pos_line if whole else 0, has_header=False, separator=delim, schema=schema, comment_prefix="#",
-                                 columns=sorted(set(cols) | ({ti} if ti is not None else set())),
-                                 raise_if_empty=False)
-            except Exception:  # noqa: BLE001  polars' parse errors have several types; numpy names the line
-                return None
-            if ti is not None and not t_int and t_dec is None:
-                try:
-                    t_rel, t_ref = _decimal_times(df.get_column(names[ti]), t_ref)
-                except Exception:  # noqa: BLE001  exponents, stray text: numpy reads it
-                    return None
-                df = df.with_columns(pl.Series(names[ti], t_rel))
-            data_cols = df.select([names[i] for i in cols] + ([names[ti]] if ti is not None else []))
-            if data_cols.null_count().sum_horizontal().item() > 0:
-                return None
-            m = df.height
-            if out is None:  # rows expected from the first block's bytes per row; grown if short
-                est = int(size / max(len(buf) / max(m, 1), 1.0) * 1.02) + 16
-                out = np.empty((est, len(cols)), dtype=np.float64)
-                tout = None if ti is None else np.empty(est, dtype=np.int64 if t_int else np.float64)
-            if row + m > out.shape[0]:
-                new = max(row + m, int(out.shape[0] * 1.25))
-                out = np.concatenate([out[:row], np.empty((new - row, len(cols)))])
-                if tout is not None:
-                    tout = np.concatenate([tout[:row], np.empty(new - row, dtype=tout.dtype)])
-            for j, i in enumerate(cols):  # column by column: polars' buffers are read in place
-                out[row:row + m, j] = df.get_column(names[i]).to_numpy()
+        start = fh.tell()
+        head = data_lines(fh, False)
+        mid = []
+        if size - start > 4 << 20:
+            fh.seek(start + (size - start) // 2)
+            mid = data_lines(fh, True)
+    per = [sum(map(len, x)) / len(x) for x in (head, mid) if x]
+    return head, (min(per) if per else 1.0)
+
+
+def _time_kind(lines: List[bytes], delim: str, ti: int) -> Tuple[str, Optional[int]]:
+    """How to parse the time column, from sample lines: ("int", None) for integers (read exactly as
+    int64), ("dec", d) for decimals with at most d places that float64 holds at their magnitude (parsed,
+    then the relative times rounded to d places), ("str", None) otherwise (exact decimal arithmetic)."""
+    cells = []
+    for raw in lines:
+        fields = raw.decode("utf-8", "replace").split("#", 1)[0].strip().split(delim)
+        if len(fields) > ti:
+            cells.append(fields[ti].strip())
+    if not cells:
+        return "str", None
+    if all(re.fullmatch(r"[-+]?\d+", c) for c in cells):
+        return "int", None
+    d, big = 0, 0.0
+    for c in cells:
+        mt = re.fullmatch(r"[-+]?\d+(?:\.(\d*))?", c)
+        if not mt:
+            return "str", None
+        d = max(d, len(mt.group(1) or ""))
+        big = max(big, abs(float(c)))
+    if big * 2.0 ** -52 < 0.1 * 10.0 ** -d:  # float64 keeps these decimals at this magnitude
+        return "dec", d
+    return "str", None
+
+
+def _polars_batches(path, delim, skip, width, cols, ti, sample):
+    """(channel columns, times relative to the first or None) per batch, parsed by polars' streaming,
+    multi-threaded CSV reader; raises _Fallback for anything it cannot read as it is (a parse error, a
+    missing value, a comment after the data on a line)."""
+    try:
+        import polars as pl
+    except ImportError:
+        raise _Fallback from None
+    names = [f"c{i}" for i in range(width)]
+    schema = {nm: pl.String for nm in names}
+    for i in cols:
+        schema[names[i]] = pl.Float64
+    tkind, tdec = _time_kind(sample, delim, ti) if ti is not None else (None, None)
+    if ti is not None:  # integers exactly; decimals as floats when float64 holds their digits, else as text
+        schema[names[ti]] = {"int": pl.Int64, "dec": pl.Float64}.get(tkind, pl.String)
+    want = [names[i] for i in cols] + ([names[ti]] if ti is not None else [])
+    try:
+        lf = pl.scan_csv(path, has_header=False, separator=delim, skip_lines=skip, schema=schema,
+                         comment_prefix="#", raise_if_empty=False).select(want)
+        ref, t0 = None, None
+        for df in lf.collect_batches():
+            if df.height == 0:
+                continue
+            if df.null_count().sum_horizontal().item() > 0:
+                raise _Fallback
+            data = [df.get_column(names[i]).to_numpy() for i in cols]
+            t = None
             if ti is not None:
-                tout[row:row + m] = df.get_column(names[ti]).to_numpy()
-            row += m
+                col = df.get_column(names[ti])
+                if tkind == "str":
+                    t, ref = _decimal_times(col, ref)
+                else:
+                    raw = col.to_numpy()
+                    if t0 is None:
+                        t0 = raw[0]
+                    t = (raw - t0).astype(np.float64)  # int64 differences are exact
+                    if tkind == "dec":
+                        t = np.round(t, tdec)  # exact to the file's decimals (float64 parses within 0.1 of their last one)
+            yield data, t
+    except _Fallback:
+        raise
+    except Exception:  # noqa: BLE001  polars' parse errors have several types; numpy names the line
+        raise _Fallback from None
+
+
+def _numpy_batches(path, delim, skip, cols, ti, body, rows: int = 1 << 18):
+    """The same batches through numpy.loadtxt, ``rows`` lines at a time (times in extended precision,
+    so that epoch nanoseconds keep their last digits); on a parse error the first bad line is named."""
+    t0 = None
+    with open(path, "r", encoding="utf-8-sig", errors="replace") as fh:
+        for _ in range(skip):
+            fh.readline()
+        while True:
+            lines = list(itertools.islice(fh, rows))
+            if not lines:
+                return
+            try:
+                with warnings.catch_warnings():  # an empty body is reported by the caller, not as numpy's warning
+                    warnings.simplefilter("ignore", UserWarning)
+                    data = np.loadtxt(lines, delimiter=delim, usecols=cols, ndmin=2, comments="#", dtype=np.float64)
+                    t_long = None
+                    if ti is not None and data.shape[0] > 0:
+                        t_long = np.loadtxt(lines, delimiter=delim, usecols=[ti], ndmin=1, comments="#",
+                                            dtype=np.longdouble)
+            except ValueError as e:
+                found = body.first_problem()  # names the line, the column and what is wrong
+                msg = str(e).splitlines()[0] if str(e) else "not numeric"
+                raise ValueError(found or f"{path}: unreadable data ({msg})") from None
+            if data.shape[0] == 0:
+                continue
+            t = None
+            if t_long is not None:
+                if t0 is None:
+                    t0 = t_long[0]
+                t = np.asarray(t_long - t0, dtype=np.float64)
+            yield [data[:, j] for j in range(len(cols))], t
+
+
+def _read_csv_columns(path, delim, skip, width, cols, ti, body, progress):
+    """(ColumnBlock of the channels and the relative times, bytes per row) of a CSV's data lines."""
+    from .columns import ColumnBlock
+
+    sample, bpr = _sample_lines(path, skip)
+    size = max(os.path.getsize(path), 1)
+    capacity = int(size / max(bpr, 1.0) * 1.25) + 1024  # the unused tail is never written: no resident memory
+
+    def run(make):
+        blk = ColumnBlock(len(cols), capacity, np.float64 if ti is not None else None)
+        for data, t in make():
+            blk.append(data, t)
             if progress is not None:
-                progress(fh.tell() / size)
-    if out is None:
-        return np.zeros((0, len(cols))), None
-    t = None if tout is None else tout[:row]
-    if t is not None and t_dec is not None and row:
-        t = np.round(t - t[0], t_dec)  # exact to the file's decimals (float64 parses within 0.1 of their last one)
-    return out[:row], t
+                progress(min(1.0, blk.rows * bpr / size))
+        return blk
+
+    blk = None
+    if CSV_ENGINE != "numpy" and delim is not None and len(delim) == 1:  # polars: one-character delimiters
+        try:
+            blk = run(lambda: _polars_batches(path, delim, skip, width, cols, ti, sample))
+        except _Fallback:
+            blk = None
+    if blk is None:
+        blk = run(lambda: _numpy_batches(path, delim, skip, cols, ti, body))
+    if progress is not None:
+        progress(1.0)
+    return blk, bpr
+
+
+def _first_nonfinite_row(data: np.ndarray, chunk: int = 1 << 20) -> int:
+    """The first row of an n x C array with a non-finite value, or -1 (checked in chunks of rows, one
+    channel at a time: no temporary of the record's size)."""
+    n = data.shape[0]
+    first = -1
+    for j in range(data.shape[1]):
+        col = data[:, j]
+        stop = n if first < 0 else first
+        for s in range(0, stop, chunk):
+            ok = np.isfinite(col[s:min(s + chunk, stop)])
+            if not ok.all():
+                first = s + int(np.argmin(ok))
+                break
+    return first
+
+
+def _first_nonincreasing(t: np.ndarray, chunk: int = 1 << 20) -> int:
+    """The first index i with t[i] <= t[i - 1], or -1 (in chunks)."""
+    for s in range(1, t.size, chunk):
+        e = min(s + chunk, t.size)
+        bad = t[s:e] <= t[s - 1:e - 1]
+        if bad.any():
+            return s + int(np.argmax(bad))
+    return -1
 
 
 def _decimal_times(col, ref):
@@ -556,27 +792,6 @@ def _decimal_times(col, ref):
     return (ip - ref[0]).astype(np.float64) + (fp - ref[1]).astype(np.float64) * 1e-9, ref
 
 
-def _read_csv_numpy(path, delim, skip, cols, ti, body):
-    """(data, times in extended precision or None) through numpy.loadtxt; on a parse error the first bad
-    line is found and named."""
-    try:
-        with warnings.catch_warnings():  # an empty body is reported by the caller, not as numpy's warning
-            warnings.simplefilter("ignore", UserWarning)
-            data = np.loadtxt(path, delimiter=delim, skiprows=skip, usecols=cols, ndmin=2, comments="#",
-                              dtype=np.float64)
-        t_long = None
-        if ti is not None and data.shape[0] > 0:
-            # Epoch timestamps in ns (1.4e18) lose 256 ns in float64: read the column in extended
-            # precision and keep times relative to the first sample.
-            t_long = np.loadtxt(path, delimiter=delim, skiprows=skip, usecols=[ti], ndmin=1, comments="#",
-                                dtype=np.longdouble)
-    except ValueError as e:
-        found = body.first_problem()  # names the line, the column and what is wrong
-        msg = str(e).splitlines()[0] if str(e) else "not numeric"
-        raise ValueError(found or f"{path}: unreadable data ({msg})") from None
-    return data, t_long
-
-
 def _num(x) -> str:
     """A number as plain text (10 significant digits), never a numpy repr such as np.float64(4.99)."""
     v = float(x)
@@ -589,11 +804,10 @@ def _check_increasing(t, where, unit: str = "") -> None:
     t = np.asarray(t)
     if t.size < 2:
         return
-    d = np.diff(t)
-    if not (d <= 0).any():
+    i = _first_nonincreasing(t)
+    if i < 0:
         return
-    i = int(np.argmax(d <= 0)) + 1
-    if d[i - 1] == 0:
+    if t[i] == t[i - 1]:
         raise ValueError(f"{where(i)}: the time {_num(t[i])}{unit} repeats the previous row's (a duplicate "
                          f"timestamp)")
     raise ValueError(f"{where(i)}: the time goes back from {_num(t[i - 1])}{unit} to {_num(t[i])}{unit} "
@@ -794,9 +1008,11 @@ def _agree_kind(kinds, kind):
     return implied
 
 
-def _from_array(arr: np.ndarray, path: str, gyro, accel, time, gyro_unit, accel_unit, kind, rate, time_unit,
-                names: Optional[List[str]] = None) -> ImuRecord:
-    arr = np.asarray(arr)
+def _array_plan(arr: np.ndarray, path: str, gyro, accel, time, gyro_unit, accel_unit, kind,
+                names: Optional[List[str]] = None):
+    """Which columns of an n x C array are the accelerometers, the gyros and the time, their SI factors
+    and the record's kind: (arr as 2-D, header, ai, gi, ti, fa, fg, kind)."""
+    arr = np.asarray(arr) if not isinstance(arr, np.memmap) else arr
     if arr.dtype.kind not in "fiu":
         raise ValueError(f"{path}: the array is not numeric (dtype {arr.dtype})")
     if arr.ndim == 1:
@@ -810,7 +1026,6 @@ def _from_array(arr: np.ndarray, path: str, gyro, accel, time, gyro_unit, accel_
     gnames, anames = _split_names(gyro), _split_names(accel)
     if gnames is None and anames is None:
         if C == 6:
-            anames, gnames = None, None
             gi, ai, ti = [3, 4, 5], [0, 1, 2], None
         elif C == 7:
             gi, ai, ti = [4, 5, 6], [1, 2, 3], 0
@@ -824,25 +1039,8 @@ def _from_array(arr: np.ndarray, path: str, gyro, accel, time, gyro_unit, accel_
         ai = _find(header, anames, "the accelerometers", path) if anames else []
         ti = _find(header, [str(time)], "the time", path)[0] if time is not None else None
     _check_distinct(path, header, gi, ai, ti)
-    # A large (memory-mapped) array is read in row chunks: the record is then one float64 block of
-    # the chosen channels in SI, and nothing else of the array's size is held.
-    n, chunk = arr.shape[0], max(1, (1 << 24) // max(C, 1))
-    cols = gi + ai + ([ti] if ti is not None else [])
-    for s0 in range(0, n, chunk):
-        part = np.asarray(arr[s0:s0 + chunk][:, cols], dtype=np.float64)
-        bad = ~np.isfinite(part)
-        if bad.any():
-            r, c = np.argwhere(bad)[0]
-            if bad[r].all():
-                raise ValueError(f"{path}: row {s0 + r}: no finite number in the chosen columns (a NaN row)")
-            raise ValueError(f"{path}: row {s0 + r}, column {header[cols[c]]!r}: the value {_num(part[r, c])} is "
-                             f"not a finite number")
-    t = None
-    if ti is not None:
-        tcol = np.array(arr[:, ti], dtype=np.float64)  # a copy: the array may be a read-only map
-        _check_increasing(tcol, lambda i: f"{path}: row {i}, column {header[ti]!r}")
-        tcol -= tcol[0]
     kinds = []
+    fg = fa = 1.0
     if gi:
         if not gyro_unit:
             raise ValueError(f"{path}: give the unit of the gyro columns (--gyro-unit)")
@@ -854,19 +1052,134 @@ def _from_array(arr: np.ndarray, path: str, gyro, accel, time, gyro_unit, accel_
         fa, k = _data_unit(accel_unit, "accel")
         kinds.append(("accel", accel_unit, k))
     kind = _agree_kind(kinds, kind)
-    na = len(ai)
-    block = np.empty((n, na + len(gi)), dtype=np.float64)
-    for s0 in range(0, n, chunk):
-        part = arr[s0:s0 + chunk]
-        if ai:
-            block[s0:s0 + chunk, :na] = part[:, ai] * fa
-        if gi:
-            block[s0:s0 + chunk, na:] = part[:, gi] * fg
+    return arr, header, ai, gi, ti, fa, fg, kind
+
+
+def _array_column(arr: np.ndarray, path: Optional[str], c: int, out: Optional[np.ndarray] = None) -> np.ndarray:
+    """Column c of an array as float64: a memory-mapped .npy read from its file in chunks (its pages are
+    never touched through the mapping), any other array copied."""
+    from .columns import empty, read_column
+
+    if isinstance(arr, np.memmap) and path is not None and arr.ndim == 2:
+        return read_column(path, arr, c, out=out)
+    if out is None:
+        out = empty(arr.shape[0])
+    out[:] = arr[:, c]
+    return out
+
+
+def _finish_time(tcol, path, header, ti, time_unit, rate) -> np.ndarray:
+    """A time column as seconds since its first value (in place), refusing repeats and resets."""
+    _check_increasing(tcol, lambda i: f"{path}: row {i}, column {header[ti]!r}")
+    tcol -= tcol[0]
+    f, _u = _time_factor(tcol, time_unit, rate, None)
+    if f != 1.0:
+        tcol *= f
+    return tcol
+
+
+def _check_finite(columns: Sequence[np.ndarray], names: Sequence[str], path: str) -> None:
+    """The first row with a non-finite value in any of the columns: a NaN row when all are, else the
+    first such column (in the given order)."""
+    firsts = [_first_nonfinite_row(x[:, None]) for x in columns]
+    bad = [r for r in firsts if r >= 0]
+    if not bad:
+        return
+    r = min(bad)
+    if all(not np.isfinite(x[r]) for x in columns):
+        raise ValueError(f"{path}: row {r}: no finite number in the chosen columns (a NaN row)")
+    k = next(k for k, x in enumerate(columns) if not np.isfinite(x[r]))
+    raise ValueError(f"{path}: row {r}, column {names[k]!r}: the value {_num(columns[k][r])} is not a finite number")
+
+
+def _from_array(arr: np.ndarray, path: str, gyro, accel, time, gyro_unit, accel_unit, kind, rate, time_unit,
+                names: Optional[List[str]] = None) -> ImuRecord:
+    # The record is one float64 block of the chosen channels in SI, stored channel by channel; a
+    # memory-mapped .npy is read column by column from its file, so nothing else of its size is held.
+    from .columns import ColumnBlock
+
+    arr, header, ai, gi, ti, fa, fg, kind = _array_plan(arr, path, gyro, accel, time, gyro_unit, accel_unit, kind,
+                                                        names)
+    n = arr.shape[0]
+    chans = ai + gi
+    blk = ColumnBlock(len(chans), n)
+    blk.rows = n
+    data = blk.data
+    for j, c in enumerate(chans):
+        _array_column(arr, path, c, out=data[:, j])
+    t = _array_column(arr, path, ti) if ti is not None else None
+    order = gi + ai + ([ti] if ti is not None else [])  # the order the checks name them in
+    by_col = {c: data[:, j] for j, c in enumerate(chans)}
     if ti is not None:
-        t, _ = _scale_time(tcol, time_unit, rate, None)
-    return ImuRecord(gyro=block[:, na:] if gi else None, accel=block[:, :na] if ai else None, kind=kind, t=t,
+        by_col[ti] = t
+    _check_finite([by_col[c] for c in order], [header[c] for c in order], path)
+    if t is not None:
+        t = _finish_time(t, path, header, ti, time_unit, rate)
+    for j, f in enumerate([fa] * len(ai) + [fg] * len(gi)):
+        if f != 1.0:
+            data[:, j] *= f
+    na = len(ai)
+    return ImuRecord(gyro=data[:, na:] if gi else None, accel=data[:, :na] if ai else None, kind=kind, t=t,
                      rate=rate, gyro_names=[_axis_name("g", header, i) for i in gi],
-                     accel_names=[_axis_name("a", header, i) for i in ai], source=path, block=block)
+                     accel_names=[_axis_name("a", header, i) for i in ai], source=path, block=data)
+
+
+@dataclass
+class ChannelRecord:
+    """A record read one channel at a time, for records larger than memory: :meth:`column` reads
+    channel c (accelerometers first, as :meth:`ImuRecord.channels`) in SI from the file each time it is
+    called. Made by :func:`open_channels`; :func:`allanins.analyze` takes it like an :class:`ImuRecord`.
+    Memory: the time column (when there is one) and the channel being read."""
+
+    path: str
+    kind: str
+    names: List[str]
+    sensors: List[str]
+    n: int
+    t: Optional[np.ndarray] = None
+    rate: Optional[float] = None
+    source: str = ""
+    topic: Optional[str] = None
+    notes: List[str] = field(default_factory=list)
+    _arr: Optional[np.ndarray] = field(default=None, repr=False)
+    _cols: List[int] = field(default_factory=list, repr=False)
+    _factors: List[float] = field(default_factory=list, repr=False)
+
+    @property
+    def channel_count(self) -> int:
+        return len(self._cols)
+
+    def column(self, c: int) -> np.ndarray:
+        """Channel c in SI units: a new contiguous float64 array (n,)."""
+        x = _array_column(self._arr, self.path, self._cols[c])
+        _check_finite([x], [self.names[c]], self.path)
+        if self._factors[c] != 1.0:
+            x *= self._factors[c]
+        return x
+
+
+def open_channels(path: str, **kw) -> ChannelRecord:
+    """A ``.npy`` record (as :func:`read_npy` reads it: columns, units, time) to be read one channel at a
+    time (:class:`ChannelRecord`): nothing of the record's size is read until a channel is asked for.
+    A Fortran-ordered file (as :func:`csv_to_npy` writes) holds each channel contiguously, so that a
+    channel is one sequential read."""
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    try:
+        arr = np.load(path, allow_pickle=False, mmap_mode="r")
+    except _NP_LOAD_ERRORS as e:
+        raise ValueError(f"{path}: not a readable .npy file ({e})") from None
+    arr, header, ai, gi, ti, fa, fg, kind = _array_plan(arr, path, kw.get("gyro"), kw.get("accel"), kw.get("time"),
+                                                        kw.get("gyro_unit"), kw.get("accel_unit"), kw.get("kind"))
+    t = None
+    if ti is not None:
+        t = _array_column(arr, path, ti)
+        _check_finite([t], [header[ti]], path)
+        t = _finish_time(t, path, header, ti, kw.get("time_unit", "auto"), kw.get("rate"))
+    return ChannelRecord(path=path, kind=kind, names=[_axis_name("a", header, i) for i in ai]
+                         + [_axis_name("g", header, i) for i in gi], sensors=["accel"] * len(ai) + ["gyro"] * len(gi),
+                         n=int(arr.shape[0]), t=t, rate=kw.get("rate"), source=path, _arr=arr, _cols=ai + gi,
+                         _factors=[fa] * len(ai) + [fg] * len(gi))
 
 
 def _axis_name(prefix, header, i):
@@ -1086,9 +1399,9 @@ def record_from_array(data, rate: Optional[float] = None, *, kind: str = "rate",
     if len(names) != C:
         raise ValueError(f"{source}: {len(names)} channel names for {C} columns")
     data = arr.astype(np.float64, copy=False)
-    bad = ~np.isfinite(data)
-    if bad.any():
-        r, c = np.argwhere(bad)[0]
+    r = _first_nonfinite_row(data)
+    if r >= 0:
+        c = next(c for c in range(C) if not np.isfinite(data[r, c]))
         raise ValueError(f"{source}: row {r}, column {names[c]!r}: the value {_num(data[r, c])} is not a finite number")
     gi = [i for i, s in enumerate(sensors) if s == "gyro"]
     ai = [i for i, s in enumerate(sensors) if s == "accel"]
@@ -1099,9 +1412,20 @@ def record_from_array(data, rate: Optional[float] = None, *, kind: str = "rate",
             raise ValueError(f"{source}: {tt.size} timestamps for {arr.shape[0]} samples")
         _check_increasing(tt, lambda i: f"{source}: sample {i}", unit=" s")
         tt = tt - tt[0]
-    return ImuRecord(gyro=np.ascontiguousarray(data[:, gi]) if gi else None,
-                     accel=np.ascontiguousarray(data[:, ai]) if ai else None, kind=kind, t=tt, rate=rate,
-                     gyro_names=[names[i] for i in gi], accel_names=[names[i] for i in ai], source=source)
+    na = len(ai)
+    if ai + gi == list(range(C)):
+        block = data  # already accelerometers first: the caller's array is the record (no copy)
+    else:
+        from .columns import ColumnBlock
+
+        blk = ColumnBlock(C, data.shape[0])
+        blk.rows = data.shape[0]
+        block = blk.data
+        for j, c in enumerate(ai + gi):
+            block[:, j] = data[:, c]
+    return ImuRecord(gyro=block[:, na:] if gi else None, accel=block[:, :na] if ai else None, kind=kind, t=tt,
+                     rate=rate, gyro_names=[names[i] for i in gi], accel_names=[names[i] for i in ai], source=source,
+                     block=block)
 
 
 def read_trajectory(path: str):
@@ -1260,21 +1584,37 @@ def check_timing(t: Optional[np.ndarray], n: int, rate: Optional[float] = None, 
     t = np.asarray(t, dtype=np.float64)
     if t.size < 2:
         raise ValueError(f"need at least 2 samples, got {t.size}")
-    if not np.isfinite(t).all():
-        i = int(np.argmin(np.isfinite(t)))
-        raise ValueError(f"time is not finite at row {i}")
+    bad = _first_nonfinite_row(t[:, None])
+    if bad >= 0:
+        raise ValueError(f"time is not finite at row {bad}")
     _check_increasing(t, lambda i: f"time is not increasing at row {i}", unit=" s")
+    # In chunks of steps: a long record's times are its largest array after the samples, and the
+    # steps, their gaps and their deviations would each be another array of its length.
     d = np.diff(t)
-    med = float(np.median(d))
+    med = float(np.median(d, overwrite_input=True))  # sorts d in place: d is not used again
+    del d
     period = 1.0 / rate if rate else med
-    gap = d > gap_factor * period
-    missing = np.rint(d[gap] / period).astype(np.int64) - 1
-    idx = np.nonzero(gap)[0] + 1
-    ok = d[~gap]
-    rel = (ok - period) / period if ok.size else np.zeros(1)
-    gaps = [(int(i), float(t[i]), float(d[i - 1]), int(max(m, 1))) for i, m in zip(idx, missing)]
+    gap_idx, gap_steps = [], []
+    sq, worst, count = 0.0, 0.0, 0
+    chunk = 1 << 20
+    for s0 in range(0, t.size - 1, chunk):
+        dc = np.diff(t[s0:min(s0 + chunk + 1, t.size)])
+        gap = dc > gap_factor * period
+        if gap.any():
+            k = np.nonzero(gap)[0]
+            gap_idx.append(k + s0 + 1)
+            gap_steps.append(dc[k])
+        rel = (dc[~gap] - period) / period
+        if rel.size:
+            sq += float(np.dot(rel, rel))
+            worst = max(worst, float(np.max(np.abs(rel))))
+            count += rel.size
+    idx = np.concatenate(gap_idx) if gap_idx else np.zeros(0, dtype=np.int64)
+    steps = np.concatenate(gap_steps) if gap_steps else np.zeros(0)
+    missing = np.rint(steps / period).astype(np.int64) - 1
+    gaps = [(int(i), float(t[i]), float(st), int(max(m, 1))) for i, st, m in zip(idx, steps, missing)]
     return Timing(period=period, rate=1.0 / period, measured_rate=1.0 / med, n=int(t.size),
-                  jitter_rms=float(np.sqrt(np.mean(rel ** 2))), jitter_max=float(np.max(np.abs(rel))), gaps=gaps,
+                  jitter_rms=math.sqrt(sq / count) if count else 0.0, jitter_max=worst if count else 0.0, gaps=gaps,
                   dropped=int(sum(g[3] for g in gaps)), duration=float(t[-1] - t[0]), gap_factor=gap_factor)
 
 
@@ -1301,12 +1641,38 @@ def oadev_segments(data: np.ndarray, segments: Sequence[Tuple[int, int]], rate: 
     (AllanResult, used) : the combined result (``extra["segments"]`` holds the segments used) and the
     list of (start, stop) ranges that contributed.
     """
+    data = np.asarray(data)
+    if data.ndim == 2 and data.shape[1] > 1:  # one channel at a time: each column read in place when contiguous
+        parts = [oadev_segments(np.ascontiguousarray(data[:, c], dtype=np.float64), segments, rate, data_type,
+                                confidence, min_length) for c in range(data.shape[1])]
+        return stack_channels([p[0] for p in parts]), parts[0][1]
+    return _oadev_segments_one(np.ascontiguousarray(data, dtype=np.float64).reshape(-1, 1), segments, rate,
+                               data_type, confidence, min_length)
+
+
+def stack_channels(results):
+    """One AllanResult (M x C) from per-channel results on the same grid (each M or M x 1)."""
+    first = results[0]
+    out = {}
+    for key in ("dev", "n", "edf", "dev_lo", "dev_hi", "alpha"):
+        vals = [getattr(r, key) for r in results]
+        out[key] = None if vals[0] is None else np.column_stack([np.asarray(v).reshape(len(first.taus), -1)
+                                                                  for v in vals])
+    for r in results[1:]:
+        if not np.array_equal(r.m, first.m):
+            raise ValueError("the channels' results are on different tau grids")
+    from .allan import AllanResult
+
+    res = AllanResult(statistic=first.statistic, taus=first.taus, m=first.m, rate=first.rate,
+                      data_type=first.data_type, n_phase=first.n_phase, confidence=first.confidence, **out)
+    res.extra.update(first.extra)
+    return res
+
+
+def _oadev_segments_one(data, segments, rate, data_type, confidence, min_length):
     from . import _core
     from .allan import AllanResult, oadev
 
-    data = np.ascontiguousarray(data, dtype=np.float64)
-    if data.ndim == 1:
-        data = data[:, None]
     used = [(a, b) for a, b in segments if b - a >= min_length]
     if not used:
         longest = max((b - a for a, b in segments), default=0)
