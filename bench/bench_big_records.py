@@ -1,21 +1,27 @@
-"""Wall time and peak memory of `allanins.analyze` on large records (issue 11, item 4).
+"""Big records (issue 11, item 4): the CSV read rate side by side with numpy.loadtxt and pandas, and the
+wall time and peak memory of `allanins.analyze` against the record's size.
 
-    PYTHONPATH=build/pypkg python3 bench/bench_big_records.py                 # N = 1.44e6 and 8.64e7
-    PYTHONPATH=build/pypkg python3 bench/bench_big_records.py --n 5e8         # by hand: needs the disk
-    PYTHONPATH=build/pypkg python3 bench/bench_big_records.py --csv --n 1.44e6
+    PYTHONPATH=build/pypkg python3 bench/bench_big_records.py                   # CSV rates, N = 1.44e6, 8.64e7
+    PYTHONPATH=build/pypkg python3 bench/bench_big_records.py --n 5e8 --channels 1 --no-csv
 
-N is the number of samples per channel (rows) of a six-channel record at 1 kHz (1.44e6 = 4 h at 100 Hz
-in row count; 8.64e7 = 24 h at 1 kHz). The record is white noise written in chunks to a .npy file (or
-a CSV with --csv) in a scratch directory; each analysis runs in a fresh Python process, whose peak
-resident memory (ru_maxrss, which counts the touched pages of the memory-mapped input too) is printed
-next to the size of one float64 copy of the samples (N x 6 x 8 bytes). Not part of the tests: the
-big sizes take minutes and gigabytes.
+Every measurement runs in a fresh Python process; its peak resident memory is ru_maxrss (which would
+also count the touched pages of a memory-mapped input: the readers read .npy files with plain reads
+instead), and "baseline" is ru_maxrss after the imports, before the analysis. "1 copy" is one float64
+copy of the samples, N x channels x 8 bytes; the ratio is (peak - baseline) / 1 copy.
+
+* CSV: a 1.44e6-row file of t + 6 channels (%.9g), read by allanins.io.read_csv, numpy.loadtxt and
+  pandas.read_csv (when installed), each the best of --repeat runs, then converted to a .npy by
+  io.csv_to_npy.
+* analyze: white noise written in chunks to a Fortran-ordered .npy (channel after channel, as
+  io.csv_to_npy writes), analysed whole ("memory": read into one channel-major block) and one channel
+  at a time ("channels": low_memory=True, io.open_channels), without the simulation check (--simulate).
+
+Scratch files go to --dir (default: a temporary directory) and are deleted at the end.
 """
 from __future__ import annotations
 
 import argparse
 import os
-import resource
 import shutil
 import subprocess
 import sys
@@ -24,78 +30,130 @@ import time
 
 import numpy as np
 
-CHILD = r"""
+CHILD_ANALYZE = r"""
 import sys, time, resource
-import allanins
-from allanins import io
-path, rate, engine, simulate = sys.argv[1], float(sys.argv[2]), sys.argv[3], int(sys.argv[4])
-io.CSV_ENGINE = engine
+import allanins, allanins.analysis, allanins.io, allanins.spectral, allanins.noise, allanins.simcheck
+try:
+    import polars
+except ImportError:
+    pass
+base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # the interpreter and the modules
+path, rate, simulate, low = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), sys.argv[4] == "1"
 t0 = time.perf_counter()
-kw = dict(gyro_unit="rad/s", accel_unit="m/s^2", rate=rate, simulate=simulate)
-if path.endswith(".csv"):
-    kw.update(gyro="gx,gy,gz", accel="ax,ay,az")
-    t1 = time.perf_counter()
-    rec = io.read_csv(path, gyro="gx,gy,gz", accel="ax,ay,az", gyro_unit="rad/s", accel_unit="m/s^2", rate=rate)
-    read_s = time.perf_counter() - t1
-    a = allanins.analyze(rec, rate=rate, simulate=simulate)
-else:
-    read_s = float("nan")
-    a = allanins.analyze(path, **kw)
+a = allanins.analyze(path, rate=rate, gyro_unit="rad/s", accel_unit="m/s^2", simulate=simulate, low_memory=low,
+                     **({} if len(sys.argv) < 6 else {"gyro": sys.argv[5]}))
 wall = time.perf_counter() - t0
-print(f"{wall:.3f} {read_s:.3f} {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss} {a.fit.N[3]:.6g}")
+print(f"{wall:.3f} {base} {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}")
+"""
+
+CHILD_CSV = r"""
+import sys, time, resource, os
+which, path, repeat = sys.argv[1], sys.argv[2], int(sys.argv[3])
+best = 1e99
+if which == "allanins":
+    from allanins import io
+    f = lambda: io.read_csv(path, gyro_unit="rad/s", accel_unit="m/s^2")
+elif which == "numpy.loadtxt":
+    import numpy as np
+    f = lambda: np.loadtxt(path, delimiter=",", skiprows=1)
+elif which == "pandas.read_csv":
+    import pandas as pd
+    f = lambda: pd.read_csv(path).to_numpy()
+elif which == "csv_to_npy":
+    from allanins import io
+    f = lambda: io.csv_to_npy(path, path + ".npy", gyro_unit="rad/s", accel_unit="m/s^2")
+for _ in range(repeat):
+    t0 = time.perf_counter(); f(); best = min(best, time.perf_counter() - t0)
+if which == "csv_to_npy":
+    os.remove(path + ".npy")
+print(f"{best:.3f} {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}")
 """
 
 
-def write_record(path: str, n: int, csv: bool, seed: int = 1) -> None:
+def run(code: str, *args) -> list:
+    """The child's printed numbers: wall s, then ru_maxrss values converted from KiB to MB."""
+    out = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True, text=True)
+    if out.returncode != 0:
+        raise SystemExit(out.stderr)
+    vals = out.stdout.split()
+    return [float(vals[0])] + [int(v) * 1024 / 1e6 for v in vals[1:]]
+
+
+def write_csv(path: str, n: int, seed: int = 1) -> None:
     rng = np.random.default_rng(seed)
-    chunk = 1 << 22
-    if csv:
-        with open(path, "w") as fh:
-            fh.write("ax,ay,az,gx,gy,gz\n")
-            for s in range(0, n, chunk):
-                m = min(chunk, n - s)
-                np.savetxt(fh, rng.standard_normal((m, 6)) * 1e-3, delimiter=",", fmt="%.7g")
-        return
-    mm = np.lib.format.open_memmap(path, mode="w+", dtype=np.float64, shape=(n, 6))
-    for s in range(0, n, chunk):
-        m = min(chunk, n - s)
-        mm[s:s + m] = rng.standard_normal((m, 6)) * 1e-3
-    mm.flush()
+    chunk = 1 << 20
+    with open(path, "w") as fh:
+        fh.write("t,ax,ay,az,gx,gy,gz\n")
+        for s in range(0, n, chunk):
+            m = min(chunk, n - s)
+            block = np.column_stack([np.arange(s, s + m) / 100.0, rng.standard_normal((m, 6)) * 1e-3])
+            np.savetxt(fh, block, delimiter=",", fmt=["%.2f"] + ["%.9g"] * 6)
+
+
+def write_npy(path: str, n: int, channels: int, seed: int = 1) -> None:
+    rng = np.random.default_rng(seed)
+    mm = np.lib.format.open_memmap(path, mode="w+", dtype=np.float64, shape=(n, channels), fortran_order=True)
+    chunk = 1 << 24
+    for c in range(channels):
+        for s in range(0, n, chunk):
+            m = min(chunk, n - s)
+            mm[s:s + m, c] = rng.standard_normal(m) * 1e-3
+        mm.flush()
     del mm
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n", default="1.44e6,8.64e7", help="samples per channel, comma-separated")
-    ap.add_argument("--csv", action="store_true", help="a CSV record (also prints the read's MB/s)")
-    ap.add_argument("--engine", default="auto", choices=("auto", "numpy"), help="CSV reader")
+    ap.add_argument("--n", default="1.44e6,8.64e7", help="rows (samples per channel), comma-separated")
+    ap.add_argument("--channels", type=int, default=6)
+    ap.add_argument("--csv-rows", type=float, default=1.44e6)
+    ap.add_argument("--no-csv", action="store_true", help="skip the CSV rates")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--modes", default="memory,channels")
     ap.add_argument("--rate", type=float, default=1000.0)
-    ap.add_argument("--simulate", type=int, default=20)
-    ap.add_argument("--dir", default=None, help="scratch directory (default: a temporary one)")
+    ap.add_argument("--simulate", type=int, default=0)
+    ap.add_argument("--dir", default=None)
     args = ap.parse_args()
-    scratch = args.dir or tempfile.mkdtemp(prefix="allanins-bench-")
+    scratch = tempfile.mkdtemp(prefix="allanins-bench-", dir=args.dir)
+    t_start = time.perf_counter()
     try:
-        print(f"{'N':>10} {'format':>6} {'file MB':>9} {'wall s':>8} {'read s':>7} {'MB/s':>6} {'peak RSS MB':>12} "
-              f"{'1 copy MB':>10} {'ratio':>6}")
+        if not args.no_csv:
+            path = os.path.join(scratch, "rec.csv")
+            write_csv(path, int(args.csv_rows))
+            mb = os.path.getsize(path) / 1e6
+            print(f"CSV: {int(args.csv_rows)} rows x (t + 6 channels), {mb:.0f} MB; best of {args.repeat}")
+            print(f"{'reader':>16} {'s':>7} {'MB/s':>7} {'peak RSS MB':>12}")
+            readers = ["allanins", "numpy.loadtxt", "pandas.read_csv", "csv_to_npy"]
+            for which in readers:
+                if which.startswith("pandas"):
+                    try:
+                        import pandas  # noqa: F401
+                    except ImportError:
+                        continue
+                wall, rss = run(CHILD_CSV, which, path, args.repeat if which != "numpy.loadtxt" else 1)
+                print(f"{which:>16} {wall:>7.2f} {mb / wall:>7.0f} {rss:>12.0f}", flush=True)
+            os.remove(path)
+        print(f"\nanalyze: {args.channels} channel(s) of white noise in a Fortran-ordered .npy, rate {args.rate:g} Hz, "
+              f"simulate={args.simulate}")
+        print(f"{'N':>10} {'mode':>9} {'wall s':>8} {'peak RSS MB':>12} {'baseline MB':>12} {'1 copy MB':>10} "
+              f"{'(peak-base)/copy':>17}")
         for ntext in args.n.split(","):
             n = int(float(ntext))
-            path = os.path.join(scratch, f"rec_{n}.{'csv' if args.csv else 'npy'}")
-            if not os.path.exists(path):
-                t0 = time.perf_counter()
-                write_record(path, n, args.csv)
-                print(f"  (wrote {path} in {time.perf_counter() - t0:.1f} s)", file=sys.stderr)
-            size = os.path.getsize(path) / 1e6
-            out = subprocess.run([sys.executable, "-c", CHILD, path, str(args.rate), args.engine, str(args.simulate)],
-                                 capture_output=True, text=True, check=True).stdout.split()
-            wall, read_s, rss_kb = float(out[0]), float(out[1]), int(out[2])
-            copy_mb = n * 6 * 8 / 1e6
-            rss_mb = rss_kb / 1024 * 1.048576
-            mbs = size / read_s if read_s == read_s else float("nan")
-            print(f"{n:>10.3g} {'csv' if args.csv else 'npy':>6} {size:>9.0f} {wall:>8.2f} {read_s:>7.2f} {mbs:>6.0f} "
-                  f"{rss_mb:>12.0f} {copy_mb:>10.0f} {rss_mb / copy_mb:>6.2f}")
+            path = os.path.join(scratch, f"rec_{n}.npy")
+            t0 = time.perf_counter()
+            write_npy(path, n, args.channels)
+            print(f"  (wrote {os.path.getsize(path) / 1e9:.2f} GB in {time.perf_counter() - t0:.0f} s)", file=sys.stderr)
+            copy_mb = n * args.channels * 8 / 1e6
+            gyro = ",".join(str(i) for i in range(args.channels)) if args.channels != 6 else None
+            for mode in args.modes.split(","):
+                extra = [gyro] if gyro else []
+                wall, base, rss = run(CHILD_ANALYZE, path, args.rate, args.simulate, int(mode == "channels"), *extra)
+                print(f"{n:>10.3g} {mode:>9} {wall:>8.2f} {rss:>12.0f} {base:>12.0f} {copy_mb:>10.0f} "
+                      f"{(rss - base) / copy_mb:>17.2f}", flush=True)
+            os.remove(path)
     finally:
-        if args.dir is None:
-            shutil.rmtree(scratch, ignore_errors=True)
+        shutil.rmtree(scratch, ignore_errors=True)
+    print(f"\n(bench run time {time.perf_counter() - t_start:.0f} s)")
     return 0
 
 

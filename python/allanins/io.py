@@ -1086,7 +1086,7 @@ def _check_finite(columns: Sequence[np.ndarray], names: Sequence[str], path: str
     if not bad:
         return
     r = min(bad)
-    if all(not np.isfinite(x[r]) for x in columns):
+    if len(columns) > 1 and all(not np.isfinite(x[r]) for x in columns):
         raise ValueError(f"{path}: row {r}: no finite number in the chosen columns (a NaN row)")
     k = next(k for k, x in enumerate(columns) if not np.isfinite(x[r]))
     raise ValueError(f"{path}: row {r}, column {names[k]!r}: the value {_num(columns[k][r])} is not a finite number")

@@ -9,7 +9,7 @@ from typing import Dict, Optional, Sequence
 
 import numpy as np
 
-__all__ = ["allan_model", "plot_allan", "plot_errors"]
+__all__ = ["allan_model", "psd_levels", "plot_allan", "plot_errors"]
 
 _TERM_SLOPE = {"Q": "-1", "N": "-1/2", "B": "0", "K": "+1/2", "R": "+1"}
 _TERM_NAME = {"Q": "quantization", "N": "white (ARW/VRW)", "B": "bias instability", "K": "rate random walk",
@@ -45,6 +45,44 @@ def _engineering(sensor: str):
     return (math.pi / 180.0 / 3600.0, "deg/h") if sensor == "gyro" else (1.0, "m/s^2")
 
 
+def psd_levels(N: float, B: float, freq) -> tuple:
+    """The one-sided PSD levels of the fitted white noise and flicker at ``freq`` (Hz), in the squared
+    unit of N and B per Hz (SI in, SI out): white 2 N^2 (flat), flicker B^2 / (pi f) (the bias
+    instability's 1/f part; :func:`allanins.psd_level_white`, :func:`allanins.psd_level_flicker`)."""
+    f = np.asarray(freq, dtype=float)
+    return np.full(f.shape, 2.0 * float(N) ** 2), float(B) ** 2 / (math.pi * f)
+
+
+def _psd_panel(ax, psd, names, sensors, kind, fit, colors):
+    """One sensor kind's Welch PSDs with the fitted white (N) and flicker (B) levels drawn as lines;
+    each level line has the gid "psd-white:<channel>" / "psd-flicker:<channel>"."""
+    scale, unit = _engineering(kind)
+    f = np.asarray(psd.freq)
+    S = np.asarray(psd.psd).reshape(len(f), -1)
+    keep = f > 0
+    f, S = f[keep], S[keep]
+    chans = [i for i, s in enumerate(sensors) if s == kind]
+    for j, c in enumerate(chans):
+        col = colors[j % len(colors)]
+        ax.loglog(f, S[:, c] / scale ** 2, "-", color=col, lw=0.6, alpha=0.7, label=names[c])
+        if fit is None:
+            continue
+        white, flicker = psd_levels(float(fit["N"][c]), float(fit["B"][c]), f)
+        resolved_n, resolved_b = bool(fit.resolved["N"][c]), bool(fit.resolved["B"][c])
+        ax.loglog(f, white / scale ** 2, "--", color=col, lw=1.1, gid=f"psd-white:{names[c]}",
+                  label=f"{names[c]} white 2N^2" + ("" if resolved_n else " (bound)"))
+        ax.loglog(f, flicker / scale ** 2, ":", color=col, lw=1.1, gid=f"psd-flicker:{names[c]}",
+                  label=f"{names[c]} flicker B^2/(pi f)" + ("" if resolved_b else " (bound)"))
+    lo = float(np.min(S[:, chans])) / scale ** 2 if chans else 1.0
+    hi = float(np.max(S[:, chans])) / scale ** 2 if chans else 1.0
+    ax.set_ylim(lo / 10.0, hi * 10.0)  # the data decide the range; the 1/f line may run off it
+    ax.set_xlabel("frequency, Hz")
+    ax.set_ylabel(f"PSD, ({unit})^2/Hz")
+    ax.set_title(("gyros" if kind == "gyro" else "accelerometers") + ": Welch PSD and the fitted levels", fontsize=9)
+    ax.grid(True, which="both", lw=0.3, alpha=0.6)
+    ax.legend(fontsize=6, loc="best", ncol=2)
+
+
 def plot_allan(result, names: Sequence[str], sensors: Sequence[str], path: str, *, fit=None, slopes=None,
                truth: Optional[Dict[str, np.ndarray]] = None, band=None, psd=None, title: str = "") -> str:
     """Allan deviation of each channel, one log-log panel per sensor kind (accelerometers, gyros).
@@ -60,10 +98,14 @@ def plot_allan(result, names: Sequence[str], sensors: Sequence[str], path: str, 
         The article's reading: the B point (sigma_min) and the N point (1 s) are marked.
     truth : dict of arrays (Q, N, B, K, R per channel), optional
         The synthesized truth, drawn as a thin grey model curve.
+    psd : PsdResult (F x C, SI rate units), optional
+        Adds a row of PSD panels (one per sensor kind, (deg/h)^2/Hz for gyros, (m/s^2)^2/Hz for
+        accelerometers) with the fitted white level 2 N^2 and flicker level B^2 / (pi f) as lines.
     """
     plt = _pyplot()
     kinds = [k for k in ("accel", "gyro") if k in sensors]
-    fig, axes = plt.subplots(1, len(kinds), figsize=(6.4 * len(kinds), 5.0), squeeze=False)
+    rows = 2 if psd is not None else 1
+    fig, axes = plt.subplots(rows, len(kinds), figsize=(6.4 * len(kinds), 5.0 * rows), squeeze=False)
     taus = np.asarray(result.taus)
     dev = np.asarray(result.dev).reshape(len(taus), -1)
     lo = None if result.dev_lo is None else np.asarray(result.dev_lo).reshape(len(taus), -1)
@@ -137,6 +179,9 @@ def plot_allan(result, names: Sequence[str], sensors: Sequence[str], path: str, 
         ax.set_title("gyros" if kind == "gyro" else "accelerometers", fontsize=9)
         ax.grid(True, which="both", lw=0.3, alpha=0.6)
         ax.legend(fontsize=7, loc="best")
+    if psd is not None:
+        for ax, kind in zip(axes[1], kinds):
+            _psd_panel(ax, psd, names, sensors, kind, fit, colors)
     if title:
         fig.suptitle(title, fontsize=10)
     band_note = (f"bands: 68 % / 95 % of {band.records} records simulated from the fit; " if band is not None else "")
@@ -145,7 +190,7 @@ def plot_allan(result, names: Sequence[str], sensors: Sequence[str], path: str, 
              "not reached; cross: the article's reading at the minimum; bars: "
              + (f"{100 * result.confidence:.0f} % interval" if result.confidence else "no interval"),
              ha="center", va="bottom", fontsize=7)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.tight_layout(rect=(0, 0.05 / rows, 1, 1))
     fig.savefig(path, dpi=110, format="png")
     plt.close(fig)
     return path
