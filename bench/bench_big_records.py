@@ -4,9 +4,10 @@ wall time and peak memory of `allanins.analyze` against the record's size.
     PYTHONPATH=build/pypkg python3 bench/bench_big_records.py                   # CSV rates, N = 1.44e6, 8.64e7
     PYTHONPATH=build/pypkg python3 bench/bench_big_records.py --n 5e8 --channels 1 --no-csv
 
-Every measurement runs in a fresh Python process; its peak resident memory is ru_maxrss (which would
-also count the touched pages of a memory-mapped input: the readers read .npy files with plain reads
-instead), and "baseline" is ru_maxrss after the imports, before the analysis. "1 copy" is one float64
+Every measurement runs in a fresh Python process; its peak resident memory is VmHWM of
+/proc/self/status (ru_maxrss would carry the parent's peak over fork and exec). It would also count
+the touched pages of a memory-mapped input: the readers read .npy files with plain reads instead.
+"baseline" is VmHWM after the imports, before the analysis. "1 copy" is one float64
 copy of the samples, N x channels x 8 bytes; the ratio is (peak - baseline) / 1 copy.
 
 * CSV: a 1.44e6-row file of t + 6 channels (%.9g), read by allanins.io.read_csv, numpy.loadtxt and
@@ -30,24 +31,30 @@ import time
 
 import numpy as np
 
-CHILD_ANALYZE = r"""
-import sys, time, resource
+HWM = r"""
+def hwm():  # peak resident memory of this process, KiB (VmHWM: reset at exec, unlike ru_maxrss)
+    with open("/proc/self/status") as fh:
+        return next(int(line.split()[1]) for line in fh if line.startswith("VmHWM:"))
+"""
+
+CHILD_ANALYZE = HWM + r"""
+import sys, time
 import allanins, allanins.analysis, allanins.io, allanins.spectral, allanins.noise, allanins.simcheck
 try:
     import polars
 except ImportError:
     pass
-base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # the interpreter and the modules
+base = hwm()  # the interpreter and the modules
 path, rate, simulate, low = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), sys.argv[4] == "1"
 t0 = time.perf_counter()
 a = allanins.analyze(path, rate=rate, gyro_unit="rad/s", accel_unit="m/s^2", simulate=simulate, low_memory=low,
                      **({} if len(sys.argv) < 6 else {"gyro": sys.argv[5]}))
 wall = time.perf_counter() - t0
-print(f"{wall:.3f} {base} {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}")
+print(f"{wall:.3f} {base} {hwm()}")
 """
 
-CHILD_CSV = r"""
-import sys, time, resource, os
+CHILD_CSV = HWM + r"""
+import sys, time, os
 which, path, repeat = sys.argv[1], sys.argv[2], int(sys.argv[3])
 best = 1e99
 if which == "allanins":
@@ -66,12 +73,12 @@ for _ in range(repeat):
     t0 = time.perf_counter(); f(); best = min(best, time.perf_counter() - t0)
 if which == "csv_to_npy":
     os.remove(path + ".npy")
-print(f"{best:.3f} {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}")
+print(f"{best:.3f} {hwm()}")
 """
 
 
 def run(code: str, *args) -> list:
-    """The child's printed numbers: wall s, then ru_maxrss values converted from KiB to MB."""
+    """The child's printed numbers: wall s, then VmHWM values converted from KiB to MB."""
     out = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True, text=True)
     if out.returncode != 0:
         raise SystemExit(out.stderr)
@@ -91,15 +98,17 @@ def write_csv(path: str, n: int, seed: int = 1) -> None:
 
 
 def write_npy(path: str, n: int, channels: int, seed: int = 1) -> None:
+    # plain file writes (allanins.columns.NpyColumnWriter), not a memory map: a child process inherits
+    # its parent's ru_maxrss, so the parent must never hold the record's pages
+    from allanins.columns import NpyColumnWriter
+
     rng = np.random.default_rng(seed)
-    mm = np.lib.format.open_memmap(path, mode="w+", dtype=np.float64, shape=(n, channels), fortran_order=True)
-    chunk = 1 << 24
-    for c in range(channels):
-        for s in range(0, n, chunk):
-            m = min(chunk, n - s)
-            mm[s:s + m, c] = rng.standard_normal(m) * 1e-3
-        mm.flush()
-    del mm
+    w = NpyColumnWriter(path, channels, n)
+    chunk = 1 << 22
+    for s in range(0, n, chunk):
+        m = min(chunk, n - s)
+        w.append([rng.standard_normal(m) * 1e-3 for _ in range(channels)])
+    w.close()
 
 
 def main() -> int:

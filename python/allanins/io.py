@@ -389,11 +389,16 @@ def read_csv(path: str, *, gyro=None, accel=None, time=None, gyro_unit: Optional
              time_unit: str = "auto", progress=None) -> ImuRecord:
     """Read a delimited text file with one header row (comma, semicolon, tab or spaces).
 
-    The data are parsed by polars (the optional ``allanins[csv]`` extra; about 3x numpy's speed) in
-    blocks of 64 MB, calling ``progress(fraction)`` after each; without polars, for space-delimited
-    files, and whenever polars stumbles (a malformed line, an empty field, a comment inside the data),
-    by ``numpy.loadtxt``, which then names the first bad line. Integer timestamps are read exactly
-    (int64), decimal ones as float64.
+    The data are parsed by polars' streaming CSV reader (the optional ``allanins[csv]`` extra; it
+    splits the file and parses it on every core) batch by batch, calling ``progress(fraction)`` after
+    each; without polars, for space-delimited files, and whenever polars stumbles (a malformed line, an
+    empty field, a comment after the data on a line), by ``numpy.loadtxt`` in batches of lines, which
+    then names the first bad line. Integer timestamps are read exactly (int64), decimal ones as float64
+    (or as exact decimals when float64 would lose their digits).
+
+    Memory: the channels go straight into one float64 block stored channel by channel (each column
+    contiguous, so that the Allan deviation reads a channel in place), plus the time column and one
+    batch; nothing else of the record's size. For a file larger than memory use :func:`csv_to_npy`.
 
     Parameters
     ----------
@@ -536,16 +541,7 @@ def csv_to_npy(path: str, out: str, *, gyro=None, accel=None, time=None, gyro_un
             w.abort()
             raise
 
-    rows = None
-    if CSV_ENGINE != "numpy" and delim is not None and len(delim) == 1:
-        try:
-            rows = run(lambda: _polars_batches(path, delim, skip, len(header), cols, ti, sample))
-        except _Fallback:
-            rows = None
-    if rows is None:
-        rows = run(lambda: _numpy_batches(path, delim, skip, cols, ti, body))
-    if progress is not None:
-        progress(1.0)
+    rows = _with_engine(run, path, delim, skip, len(header), cols, ti, body, sample, progress)
     off = 1 if ti is not None else 0
     names = (["t"] if ti is not None else []) + [header[i] for i in cols]
     si = {"rate": ("rad/s", "m/s^2"), "increment": ("rad", "m/s")}[kind]
@@ -731,17 +727,23 @@ def _read_csv_columns(path, delim, skip, width, cols, ti, body, progress):
                 progress(min(1.0, blk.rows * bpr / size))
         return blk
 
-    blk = None
-    if CSV_ENGINE != "numpy" and delim is not None and len(delim) == 1:  # polars: one-character delimiters
+    return _with_engine(run, path, delim, skip, width, cols, ti, body, sample, progress), bpr
+
+
+def _with_engine(run, path, delim, skip, width, cols, ti, body, sample, progress):
+    """``run(batches)`` over polars' batches when it can read the file (CSV_ENGINE, a one-character
+    delimiter), again over numpy's when it cannot; then reports progress 1."""
+    out = None
+    if CSV_ENGINE != "numpy" and delim is not None and len(delim) == 1:
         try:
-            blk = run(lambda: _polars_batches(path, delim, skip, width, cols, ti, sample))
+            out = run(lambda: _polars_batches(path, delim, skip, width, cols, ti, sample))
         except _Fallback:
-            blk = None
-    if blk is None:
-        blk = run(lambda: _numpy_batches(path, delim, skip, cols, ti, body))
+            out = None
+    if out is None:
+        out = run(lambda: _numpy_batches(path, delim, skip, cols, ti, body))
     if progress is not None:
         progress(1.0)
-    return blk, bpr
+    return out
 
 
 def _first_nonfinite_row(data: np.ndarray, chunk: int = 1 << 20) -> int:
