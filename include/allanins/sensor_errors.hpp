@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -75,6 +76,19 @@ inline SourceKind error_source_kind(ErrorSource s) {
     }
 }
 
+/// @brief The largest magnitude of a sensor-error value (SI) that SensorErrors::validate() accepts: the
+/// fourth root of the largest finite Scalar (2^256 = 1.16e77 in double, 2^32 = 4.29e9 in float).
+/// Why: the covariance squares a sensor error and multiplies the square by the growth of the error
+/// dynamics over the span (g^2 t^5 / 20 for an ARW after t seconds: 1e16 at an hour); below this limit
+/// the square stays below the square root of the range, and the other half of the exponent range is
+/// left to that growth, so a value that validates does not overflow to inf (and inf - inf to NaN) in
+/// the model's arithmetic. No sensor comes near it (a poor MEMS gyro: ARW 1e-2 rad/sqrt(s), bias
+/// 1e-2 rad/s); what it refuses are mistakes: a unit off by many orders, uninitialised memory.
+template <typename Scalar>
+Scalar sensor_error_limit() {
+    return std::sqrt(std::sqrt(std::numeric_limits<Scalar>::max()));
+}
+
 /// @brief Sensor errors of one IMU, SI units, body (sensor) axes. Every field defaults to zero.
 /// Each accelerometer / gyro error vector has one component per sensor axis; the matrices act on the
 /// sensor input (row i: the error of sensor i).
@@ -105,8 +119,9 @@ struct SensorErrors {
     ScaleFactorInput accel_scale_factor_input = ScaleFactorInput::specific_force;
 
     /// @brief Checks every field.
-    /// @throws allanins::invalid_argument naming the field for a non-finite value, a negative noise
-    /// coefficient (B, n, K, Q) or a misalignment matrix with a non-zero diagonal.
+    /// @throws allanins::invalid_argument naming the field for a non-finite value, a value larger in
+    /// magnitude than sensor_error_limit(), a negative noise coefficient (B, n, K, Q) or a misalignment
+    /// matrix with a non-zero diagonal.
     void validate() const {
         check_finite(accel_scale_factor, "accel_scale_factor");
         check_finite(accel_misalignment, "accel_misalignment");
@@ -228,9 +243,12 @@ private:
     template <typename M>
     static void check_finite(const M& m, const char* name) {
         ALLANINS_CHECK(m.allFinite(), "SensorErrors: ", name, " must be finite");
+        const Scalar big = m.cwiseAbs().maxCoeff(), limit = sensor_error_limit<Scalar>();
+        ALLANINS_CHECK(big <= limit, "SensorErrors: ", name, " = ", big, " (SI) is beyond any sensor: the model accepts at most ",
+                       limit, " in magnitude (a unit off by many orders?)");
     }
     static void check_nonneg(const Vector3& v, const char* name) {
-        ALLANINS_CHECK(v.allFinite(), "SensorErrors: ", name, " must be finite");
+        check_finite(v, name);
         ALLANINS_CHECK((v.array() >= Scalar(0)).all(), "SensorErrors: ", name, " must be >= 0, got (", v(0), ", ",
                        v(1), ", ", v(2), ")");
     }
