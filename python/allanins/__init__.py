@@ -39,12 +39,12 @@ __all__ += ["bias_instability_precision", "bias_instability_record_length"]
 from .ins import (CoordinatedTurnTrajectory, ErrorBudget, LevelFlightTrajectory, ModelOptions, NavigationTrajectory,
                   PaperTrajectory, Propagation, SampledTrajectory, ScaleFactorInput, SensorErrors, Trajectory,
                   ErrorPropagator, allowance, gauss_markov_from_allan, model_options, monte_carlo, paper_scenario,
-                  propagate, propagate_increments, propagator)
+                  propagate, propagate_increments, propagator, sensor_errors_from_fit)
 
 __all__ += ["Trajectory", "PaperTrajectory", "LevelFlightTrajectory", "CoordinatedTurnTrajectory", "SampledTrajectory",
             "ScaleFactorInput", "SensorErrors", "paper_scenario", "propagate", "Propagation", "ErrorBudget",
             "allowance", "monte_carlo", "propagate_increments", "NavigationTrajectory", "ModelOptions",
-            "model_options", "ErrorPropagator", "propagator", "gauss_markov_from_allan"]
+            "model_options", "ErrorPropagator", "propagator", "gauss_markov_from_allan", "sensor_errors_from_fit"]
 
 from . import io  # noqa: E402  readers of recordings (CSV, .npy, .npz, ROS bags)
 from .analysis import Analysis, DemoStudy, analyze, demo_study  # noqa: E402  the study as a library call

@@ -8,7 +8,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'confidence', 'deviation', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'simd_level', 'synthesize', 'welch_psd']
+__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'confidence', 'deviation', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'welch_psd']
 class InvalidArgument(ValueError):
     pass
 class ScaleFactorInput:
@@ -604,6 +604,12 @@ def read_slopes(statistic: str, m: collections.abc.Sequence[typing.SupportsInt |
 def schuler_period(lat_deg: typing.SupportsFloat | typing.SupportsIndex, alt_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> float:
     """
     2 pi sqrt((R_N + h) / gamma), s.
+    """
+def sensor_errors_from_fit(value: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], resolved: typing.Annotated[numpy.typing.ArrayLike, numpy.bool, "[m, n]"], accel_channels: typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(3)"] = [0, 1, 2], gyro_channels: typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(3)"] = [3, 4, 5], unresolved: str = 'bound') -> SensorErrors:
+    """
+    Low-level (use allanins.sensor_errors_from_fit): SensorErrors (SI) from the C x 5 coefficients (Q, N, B,
+    K, R; SI of the rate input) and their resolved flags. N, B, K, Q of the channel of each sensor axis
+    (-1: none) go into the fields of the same unit; R is left out; unresolved terms at their 'bound' or 'zero'.
     """
 def simd_level() -> str:
     """

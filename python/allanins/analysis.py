@@ -87,24 +87,14 @@ def make_sensor(fields: Dict[str, object]):
 
 
 def sensor_fields(coeffs, sensors: Sequence[str], use_bounds: bool = True) -> Dict[str, object]:
-    """SensorErrors fields (SI) from fitted coefficients: N, B, K, Q per sensor (3 axes, missing axes
-    zero); unresolved terms at their upper bounds (``use_bounds``), or zero. The rate ramp R is left
-    out: an Allan deviation gives its size, not its sign, and the error model's trend is signed."""
-    from .report import SENSOR_FIELDS
+    """SensorErrors fields (SI) from fitted coefficients: N, B, K, Q of each sensor present (3 axes,
+    missing axes zero), by the one rule of :func:`allanins.ins.sensor_errors_from_fit` (unresolved
+    terms at their upper bounds with ``use_bounds``, or zero; the rate ramp R left out)."""
+    from . import ins
 
-    out: Dict[str, object] = {}
-    for sensor in ("gyro", "accel"):
-        idx = [i for i, s in enumerate(sensors) if s == sensor][:3]
-        if not idx:
-            continue
-        for term in ("N", "B", "K", "Q"):
-            v = np.asarray(coeffs[term], dtype=float)[idx]
-            if not use_bounds:
-                v = np.where(np.asarray(coeffs.resolved[term], dtype=bool)[idx], v, 0.0)
-            f = np.zeros(3)
-            f[:len(v)] = v
-            out[SENSOR_FIELDS[sensor][term][0]] = f
-    return out
+    s = ins.sensor_errors_from_fit(coeffs, sensors=sensors, unresolved="bound" if use_bounds else "zero")
+    return {field: np.array(getattr(s, field)) for sensor, terms in ins.FIT_FIELDS.items() if sensor in sensors
+            for field in terms.values()}
 
 
 def paper_trajectory():
@@ -416,8 +406,11 @@ class Analysis:
 
     def sensor_errors(self, use_bounds: bool = True):
         """The fitted noise terms as :class:`allanins.SensorErrors` for :func:`allanins.propagate`:
-        unresolved terms at their upper bounds (``use_bounds``, conservative) or zero."""
-        return make_sensor(sensor_fields(self.fit, self.sensors, use_bounds=use_bounds))
+        unresolved terms at their upper bounds (``use_bounds``, conservative) or zero
+        (:func:`allanins.sensor_errors_from_fit`)."""
+        from . import ins
+
+        return ins.sensor_errors_from_fit(self.fit, sensors=self.sensors, unresolved="bound" if use_bounds else "zero")
 
     def simulate(self, records: int = 20, *, seed: Optional[int] = None, progress=None):
         """Check the fit by simulation (:func:`allanins.simcheck.simulation_band`); the band is kept in

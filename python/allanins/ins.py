@@ -46,7 +46,7 @@ __all__ = [
     "gauss_markov_from_allan",
     "ScaleFactorInput", "SensorErrors", "PaperScenario", "paper_scenario", "propagate", "Propagation",
     "StateTable", "ErrorBudget", "Allowance", "allowance", "MonteCarloResult", "monte_carlo",
-    "propagate_increments", "ERROR_SOURCES",
+    "propagate_increments", "ERROR_SOURCES", "sensor_errors_from_fit", "FIT_FIELDS",
 ]
 
 Trajectory = _core.Trajectory
@@ -368,6 +368,93 @@ class SensorErrors(_core.SensorErrors):
             v = np.array(getattr(self, f))
             parts.append(f"{f}={np.array2string(v if v.ndim == 1 else v, precision=4, separator=',')}")
         return "SensorErrors(" + ", ".join(parts) + ")" if parts else "SensorErrors()"
+
+
+#: The sensor-error field of each noise term of a fit, per sensor: the term's value in the SI unit of
+#: the rate (rad/s, m/s^2) is the field's value in SI (sensor_errors_from_fit.hpp). The rate ramp R has
+#: no field here: an Allan deviation gives its size, not its sign.
+FIT_FIELDS: Dict[str, Dict[str, str]] = {
+    "gyro": {"Q": "gyro_quantization", "N": "gyro_arw", "B": "gyro_bias_instability", "K": "gyro_rrw"},
+    "accel": {"Q": "accel_quantization", "N": "accel_vrw", "B": "accel_bias_instability", "K": "accel_rrw"},
+}
+
+
+def _fit_channel_map(sensors: Sequence[Optional[str]], channels) -> Dict[str, List[int]]:
+    """{"accel": [cx, cy, cz], "gyro": [...]} (-1: no channel) from the per-channel sensor names, or the
+    explicit map ``channels``."""
+    if channels is not None:
+        if not isinstance(channels, dict) or not set(channels) <= {"accel", "gyro"}:
+            raise TypeError("channels must be a dict {'accel': [x, y, z], 'gyro': [x, y, z]} of channel indices "
+                            "(-1: none)")
+        out = {}
+        for sensor in ("accel", "gyro"):
+            idx = list(channels.get(sensor, [-1, -1, -1]))
+            if len(idx) != 3 or not all(isinstance(i, numbers.Integral) and not isinstance(i, bool) for i in idx):
+                raise TypeError(f"channels[{sensor!r}] must be 3 channel indices (x, y, z; -1: none), got {idx!r}")
+            out[sensor] = [int(i) for i in idx]
+        return out
+    out = {}
+    for sensor in ("accel", "gyro"):
+        idx = [i for i, x in enumerate(sensors) if x == sensor]
+        if len(idx) > 3:
+            raise ValueError(f"the fit has {len(idx)} {sensor} channels ({idx}) and a sensor has 3 axes: give "
+                             f"channels={{'{sensor}': [x, y, z]}} (channel indices) to choose them")
+        out[sensor] = idx + [-1] * (3 - len(idx))
+    return out
+
+
+def sensor_errors_from_fit(coeffs, *, sensors: Optional[Sequence[Optional[str]]] = None,
+                           unresolved: str = "bound", channels: Optional[Dict[str, Sequence[int]]] = None
+                           ) -> "SensorErrors":
+    """Sensor errors (SI) from a noise fit, by the one rule of ``sensor_errors_from_fit.hpp``.
+
+    The N, B, K and Q of each sensor axis's channel go into the field of the same SI unit
+    (:data:`FIT_FIELDS`: gyro N -> ``gyro_arw`` in rad/sqrt(s) = rad/s/sqrt(Hz), accel N -> ``accel_vrw``
+    in m/s/sqrt(s), B -> the bias instability in rad/s or m/s^2, K -> the rate random walk in
+    rad/s/sqrt(s) or m/s^2/sqrt(s), Q -> the quantization in rad or m/s). The rate ramp R is left out
+    (its sign is unknown), and so are biases, scale factors and misalignments (not in a noise fit).
+
+    Parameters
+    ----------
+    coeffs : NoiseCoefficients
+        From :func:`allanins.fit_noise` or :func:`allanins.read_slopes` (SI).
+    sensors : per channel "gyro" / "accel" / None; default ``coeffs.sensors``. The channels of each
+        sensor, in order, are its x, y, z axes (at most three; missing axes have zero errors).
+    unresolved : "bound" (default: terms the record does not resolve enter at their upper bound,
+        conservative) or "zero" (only what the record resolves).
+    channels : an explicit map {"accel": [x, y, z], "gyro": [x, y, z]} of channel indices (-1: none),
+        instead of ``sensors``.
+
+    Raises
+    ------
+    TypeError for coefficients that are not a NoiseCoefficients; ValueError for a bad rule, sensor names
+    or channel map, more than three channels of a sensor, or a coefficient that is negative, not finite
+    or beyond any sensor (the message names it).
+    """
+    if not (hasattr(coeffs, "value") and hasattr(coeffs, "resolved_matrix")):
+        raise TypeError(f"expected the NoiseCoefficients of allanins.fit_noise or read_slopes, got "
+                        f"{type(coeffs).__name__}")
+    if unresolved not in ("bound", "zero"):
+        raise ValueError(f"unresolved must be 'bound' or 'zero', got {unresolved!r}")
+    value = np.asarray(coeffs.value, dtype=float)
+    resolved = np.asarray(coeffs.resolved_matrix, dtype=bool)
+    if value.ndim != 2 or value.shape[1] != 5 or resolved.shape != value.shape:
+        raise ValueError(f"the coefficients must be C x 5 (Q, N, B, K, R) with resolved flags of the same shape, "
+                         f"got {value.shape} and {resolved.shape}")
+    if channels is None:
+        sens = tuple(sensors) if sensors is not None else tuple(getattr(coeffs, "sensors", None) or ())
+        if len(sens) != value.shape[0]:
+            raise ValueError(f"{len(sens)} sensor names for {value.shape[0]} channels: give sensors= (one 'gyro' / "
+                             f"'accel' / None per channel)")
+        bad = [x for x in sens if x not in (None, "gyro", "accel")]
+        if bad:
+            raise ValueError(f"sensors must be 'gyro', 'accel' or None, got {bad[0]!r}")
+    else:
+        sens = ()
+    cmap = _fit_channel_map(sens, channels)
+    core = _core.sensor_errors_from_fit(np.asfortranarray(value), np.asfortranarray(resolved),
+                                        cmap["accel"], cmap["gyro"], unresolved)
+    return SensorErrors._from_core(core)
 
 
 def _rebuild_sensor(fields, sf_input):

@@ -24,6 +24,10 @@ def propagator(sensor: _core.SensorErrors, model: _Model = ..., vertical: str = 
                gauss_markov: Optional[Dict[str, Union[float, Sequence[float]]]] = ...) -> _core.ErrorPropagator: ...
 
 ERROR_SOURCES: List[str]
+FIT_FIELDS: Dict[str, Dict[str, str]]
+
+def sensor_errors_from_fit(coeffs: object, *, sensors: Optional[Sequence[Optional[str]]] = ...,
+                           unresolved: str = ..., channels: Optional[Dict[str, Sequence[int]]] = ...) -> SensorErrors: ...
 _Times = Union[float, Sequence[float], np.ndarray]
 
 class SensorErrors(_core.SensorErrors):

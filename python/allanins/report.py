@@ -202,6 +202,7 @@ def sensor_errors_from_mapping(doc: dict, where: str = "sensor", unresolved: str
                 out[fieldname] = np.full(3, float(doc[key]) * parse_unit(unit)[0])
         return out
     known = set()
+    fitted: Dict[tuple, tuple] = {}  # (sensor, term) -> (SI values, resolved flags) of the fit's terms
     for sensor in ("gyro", "accel"):
         block = doc.get(sensor)
         if block is None:
@@ -221,19 +222,50 @@ def sensor_errors_from_mapping(doc: dict, where: str = "sensor", unresolved: str
             if any(abs(a - b) > 1e-12 for a, b in zip(d, dims)) and not (term == "misalignment" and d == (0.0, 0.0, 0.0)):
                 raise ValueError(f"{w}: unit {unit!r} is not a unit of {sensor} {term}")
             value = _to_field(arr * f, term, w)
-            if unresolved == "zero" and isinstance(v, dict) and "resolved" in v and value.ndim == 1:
+            if isinstance(v, dict) and "resolved" in v:
+                if term not in _FIT_TERMS:
+                    raise ValueError(f"{w}: 'resolved' belongs to the noise terms of a fit (N, B, K, Q), not to {key!r}")
                 res = np.asarray(v["resolved"], dtype=bool).ravel()
-                if res.size == 3:
-                    value = np.where(res, value, 0.0)
+                if res.size != 3:
+                    raise ValueError(f"{w}: 'resolved' needs 3 flags (x, y, z), got {res.size}")
+                fitted[(sensor, term)] = (value, res)
             out[fieldname] = value
     if not known:
         raise ValueError(f"{where}: no 'gyro' or 'accel' section (nor Kalibr keys)")
+    if fitted:
+        out.update(_fit_rule(fitted, unresolved, where))
     sfi = doc.get("scale_factor_input")
     if sfi is not None:
         if sfi not in ("specific_force", "kinematic_acceleration"):
             raise ValueError(f"{where}: scale_factor_input must be 'specific_force' or 'kinematic_acceleration'")
         out["accel_scale_factor_input"] = sfi
     return out
+
+
+_FIT_TERMS = ("Q", "N", "B", "K")
+
+
+def _fit_rule(fitted: Dict[tuple, tuple], unresolved: str, where: str) -> Dict[str, Any]:
+    """The fields of the fit's terms written in a sensor file with their resolved flags, by the one rule
+    of :func:`allanins.sensor_errors_from_fit`: the terms laid out as the six channels of a fit (accel x y
+    z, gyro x y z), each resolved unless the file says otherwise."""
+    from .ins import FIT_FIELDS, sensor_errors_from_fit
+    from .noise import NoiseCoefficients
+
+    value = np.zeros((6, 5))
+    resolved = np.ones((6, 5), dtype=bool)
+    for (sensor, term), (v, res) in fitted.items():
+        rows = slice(0, 3) if sensor == "accel" else slice(3, 6)
+        j = "QNBKR".index(term)
+        value[rows, j] = v
+        resolved[rows, j] = res
+    coeffs = NoiseCoefficients(method="file", value=value, sigma_matrix=np.zeros((6, 5)), resolved_matrix=resolved,
+                               sensors=("accel",) * 3 + ("gyro",) * 3)
+    try:
+        s = sensor_errors_from_fit(coeffs, unresolved=unresolved)
+    except ValueError as e:
+        raise ValueError(f"{where}: {e}") from None
+    return {FIT_FIELDS[sensor][term]: np.array(getattr(s, FIT_FIELDS[sensor][term])) for sensor, term in fitted}
 
 
 def read_sensor_file(path: str, unresolved: str = "bound") -> Dict[str, Any]:
@@ -286,31 +318,34 @@ def sensor_section(noise, sensors: Sequence[str], use_bounds: bool = True) -> di
     """The ``sensor`` section of the analyze JSON (propagate's input format) from fitted coefficients.
 
     Per sensor and term: the values per axis in engineering units, the unit, whether resolved and the
-    1-sigma. Unresolved terms carry their upper bound (``use_bounds``) or zero.
+    1-sigma. The values are those of :func:`allanins.sensor_errors_from_fit` (the one rule): unresolved
+    terms carry their upper bound (``use_bounds``) or zero, missing axes zero. A record with more than
+    three channels of a sensor has no such section (a note says why).
     """
+    from .ins import FIT_FIELDS, sensor_errors_from_fit
     from .units import engineering_unit
 
     out: Dict[str, Any] = {"format": "allanins-sensor/1",
                            "note": ("unresolved terms are upper bounds" if use_bounds else "unresolved terms set to 0")
                            + "; the rate ramp R is left out (the Allan deviation does not give its sign)"}
+    try:
+        s = sensor_errors_from_fit(noise, sensors=sensors, unresolved="bound" if use_bounds else "zero")
+    except ValueError as e:
+        if "a sensor has 3 axes" not in str(e):
+            raise
+        return {"format": "allanins-sensor/1", "note": f"no sensor errors: {e}"}
     for sensor in ("gyro", "accel"):
-        idx = [i for i, s in enumerate(sensors) if s == sensor]
+        idx = [i for i, x in enumerate(sensors) if x == sensor]
         if not idx:
             continue
         block = {}
-        for term in ("N", "B", "K", "Q"):  # R: an Allan deviation gives a ramp's size, not its sign
+        pad = 3 - len(idx)  # missing axes: zero errors, resolved
+        for term in ("N", "B", "K", "Q"):
             name, _si, f = engineering_unit(sensor, term)
-            vals = np.asarray(noise[term], dtype=float)[idx] / f
-            res = np.asarray(noise.resolved[term], dtype=bool)[idx]
-            sd = np.asarray(noise.sigma[term], dtype=float)[idx] / f
-            if not use_bounds:
-                vals = np.where(res, vals, 0.0)
-            if len(idx) < 3:  # pad missing axes with zero errors
-                vals = np.concatenate([vals, np.zeros(3 - len(idx))])
-                res = np.concatenate([res, np.ones(3 - len(idx), dtype=bool)])
-                sd = np.concatenate([sd, np.zeros(3 - len(idx))])
-            block[term] = {"value": vals[:3].tolist(), "unit": name, "resolved": res[:3].tolist(),
-                           "sigma": sd[:3].tolist()}
+            vals = np.asarray(getattr(s, FIT_FIELDS[sensor][term]), dtype=float) / f
+            res = np.concatenate([np.asarray(noise.resolved[term], dtype=bool)[idx], np.ones(pad, dtype=bool)])
+            sd = np.concatenate([np.asarray(noise.sigma[term], dtype=float)[idx] / f, np.zeros(pad)])
+            block[term] = {"value": vals.tolist(), "unit": name, "resolved": res.tolist(), "sigma": sd.tolist()}
         out[sensor] = block
     return out
 

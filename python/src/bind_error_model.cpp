@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "allanins/error_model.hpp"
@@ -228,6 +229,12 @@ void bind_error_model(py::module_& m) {
         "allanins.propagator().")
         .def(py::init([](const SensorErrorsd& s, const ModelOptions<double>& o, const Vec3& accel_gm_sigma,
                          const Vec3& accel_gm_tau, const Vec3& gyro_gm_sigma, const Vec3& gyro_gm_tau) {
+                 // the Gauss-Markov sigmas are squared like the sensor errors: the same magnitude limit
+                 for (const auto& [v, name] : {std::pair<const Vec3&, const char*>{accel_gm_sigma, "accel_gm_sigma"},
+                                               std::pair<const Vec3&, const char*>{gyro_gm_sigma, "gyro_gm_sigma"}})
+                     ALLANINS_CHECK(!v.allFinite() || v.cwiseAbs().maxCoeff() <= sensor_error_limit<double>(), name, " = ",
+                                    v.cwiseAbs().maxCoeff(), " (SI) is beyond any sensor: at most ",
+                                    sensor_error_limit<double>(), " in magnitude");
                  GaussMarkovBiasesd gm;
                  gm.accel_sigma = accel_gm_sigma;
                  gm.accel_tau = accel_gm_tau;

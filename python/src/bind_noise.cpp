@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <tuple>
@@ -13,6 +14,7 @@
 #include "allanins/confidence.hpp"
 #include "allanins/noise_fit.hpp"
 #include "allanins/noise_model.hpp"
+#include "allanins/sensor_errors_from_fit.hpp"
 #include "allanins/units.hpp"
 #include "bind_common.hpp"
 
@@ -188,6 +190,24 @@ void bind_noise(py::module_& m) {
         py::arg("statistic"), py::arg("m"), py::arg("tau0"), py::arg("n_phase"), py::arg("dev"), py::arg("edf"),
         py::arg("min_edf"),
         "Low-level: -> (value, sigma, resolved, squared, squared_sd), each C x 5 (Q, N, B, K, R).");
+    m.def(
+        "sensor_errors_from_fit",
+        [](const Eigen::Ref<const Eigen::MatrixXd>& value, const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& resolved,
+           const std::array<int, 3>& accel_channels, const std::array<int, 3>& gyro_channels, const std::string& unresolved) {
+            NoiseCoefficients c;
+            c.value = value;
+            c.resolved = resolved;
+            FitToSensorOptions o;
+            o.unresolved = parse_unresolved_terms(unresolved);
+            o.accel_channels = accel_channels;
+            o.gyro_channels = gyro_channels;
+            return sensor_errors_from_fit(c, o);
+        },
+        py::arg("value"), py::arg("resolved"), py::arg("accel_channels") = std::array<int, 3>{0, 1, 2},
+        py::arg("gyro_channels") = std::array<int, 3>{3, 4, 5}, py::arg("unresolved") = "bound",
+        "Low-level (use allanins.sensor_errors_from_fit): SensorErrors (SI) from the C x 5 coefficients (Q, N, B,\n"
+        "K, R; SI of the rate input) and their resolved flags. N, B, K, Q of the channel of each sensor axis\n"
+        "(-1: none) go into the fields of the same unit; R is left out; unresolved terms at their 'bound' or 'zero'.");
     m.def(
         "engineering_unit",
         [](const std::string& sensor, int term) {

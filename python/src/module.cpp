@@ -12,8 +12,9 @@ PYBIND11_MODULE(_core, m) {
     m.attr("__version__") = ALLANINS_VERSION_STRING;
     py::register_exception<allanins::invalid_argument>(m, "InvalidArgument", PyExc_ValueError);
     allanins::python::bind_allan(m);
-    allanins::python::bind_noise(m);
+    // the error model first: sensor_errors_from_fit (bind_noise) returns its SensorErrors type
     allanins::python::bind_error_model(m);
+    allanins::python::bind_noise(m);
 #ifdef ALLANINS_HAVE_SPECTRAL
     allanins::python::bind_spectral(m);
 #endif

@@ -40,15 +40,28 @@ def test_a_truncated_npz_is_a_value_error(tmp_path):
         io.read_npz(str(path), gyro_unit="rad/s", rate=200.0)
 
 
-@pytest.mark.xfail(strict=True, reason="fuzz_core: an absurd but finite ARW (1.8e308 rad/sqrt(s)) propagates to "
-                                       "NaN instead of being refused; the fix belongs to the error-model split")
 def test_an_absurd_sensor_error_is_refused_not_nan():
-    sensor = allanins.SensorErrors(gyro_arw=[1.79769313e308] * 3)
-    try:
-        p = allanins.propagate(allanins.paper_scenario().trajectory, sensor, t_end=1.0, dt=0.01)
-    except ValueError:
-        return
-    assert not np.isnan(np.asarray(p.x)).any()
+    # fuzz_core: an absurd but finite ARW (1.8e308 rad/sqrt(s)) propagated to NaN. SensorErrors now
+    # refuses any value beyond the fourth root of the double range (2^256 = 1.16e77), which the
+    # covariance squares; at that limit the propagation stays finite and is linear in the value.
+    limit = 2.0 ** 256
+    traj = allanins.paper_scenario().trajectory
+    for bad in (1.79769313e308, 1e154, 2.0 * limit):
+        sensor = allanins.SensorErrors(gyro_arw=[bad] * 3)
+        with pytest.raises(ValueError, match=r"gyro_arw = .* beyond any sensor"):
+            allanins.propagate(traj, sensor, t_end=1.0, dt=0.01)
+        with pytest.raises(ValueError, match=r"gyro_arw = .* beyond any sensor"):
+            sensor.validate()
+    at = allanins.SensorErrors(gyro_arw=[limit * (1 - 1e-15)] * 3)
+    unit = allanins.SensorErrors(gyro_arw=[1.0] * 3)
+    for mode in ("envelope", "covariance"):
+        x = np.asarray(allanins.propagate(traj, at, t_end=600.0, dt=0.01, mode=mode).x)
+        x1 = np.asarray(allanins.propagate(traj, unit, t_end=600.0, dt=0.01, mode=mode).x)
+        assert np.all(np.isfinite(x)), mode
+        np.testing.assert_allclose(x[-1], x1[-1] * limit * (1 - 1e-15), rtol=1e-12)
+    # the Gauss-Markov biases of the step-wise propagator are squared alike
+    with pytest.raises(ValueError, match="gyro_gm_sigma = .* beyond any sensor"):
+        allanins.propagator(allanins.SensorErrors(), gauss_markov={"gyro_sigma": 1e300, "gyro_tau": 100.0})
 
 
 @pytest.mark.parametrize("rows, m", [(0, []), (2, [1]), (50, [40]), (50, [0])])

@@ -131,12 +131,33 @@ def collect(coeffs, rate_hz: float, sensors: Optional[Sequence[Optional[str]]] =
             if not np.isfinite(vals).all():
                 raise ValueError(f"{s} {t} is not finite on some channel: {vals.tolist()}")
             terms[(s, t)] = Term(s, t, tuple(float(v) for v in vals), tuple(bool(r) for r in res), combine)
+    _bound_rule(coeffs, channels, present, terms, combine)
     out = Values(terms=terms, sensors=present, channels={s: channels[s] for s in present}, rate_hz=rate,
                  combine=combine, source=source)
     gm = getattr(coeffs, "gauss_markov", None)
     for s in present:
         out.gauss_markov[s], out.gauss_markov_axes[s] = _gauss_markov(gm, channels[s], combine)
     return out
+
+
+def _bound_rule(coeffs, channels: Dict[str, List[int]], present: Tuple[str, ...],
+                terms: Dict[Tuple[str, str], Term], combine: str) -> None:
+    """The axes of Q, N, B, K as :func:`allanins.sensor_errors_from_fit` gives them with
+    ``unresolved="bound"`` (the one rule; consumers reject a zero noise, so an unresolved term is written
+    at its bound and marked). Sensors with more than three channels keep the coefficients as they are
+    (the same numbers: a term's value is its bound where it is not resolved). R has no sensor-error field."""
+    from ..ins import FIT_FIELDS, sensor_errors_from_fit
+
+    cmap = {s: channels[s] + [-1] * (3 - len(channels[s])) for s in present if len(channels[s]) <= 3}
+    if not cmap or not hasattr(coeffs, "resolved_matrix"):
+        return
+    se = sensor_errors_from_fit(coeffs, channels=cmap, unresolved="bound")
+    for s in cmap:
+        n = len(channels[s])
+        for t, fieldname in FIT_FIELDS[s].items():
+            old = terms[(s, t)]
+            terms[(s, t)] = Term(s, t, tuple(float(v) for v in np.asarray(getattr(se, fieldname))[:n]), old.resolved,
+                                 combine)
 
 
 def _gauss_markov(gm, idx: List[int], combine: str):
