@@ -119,6 +119,41 @@ def compare(check_times, step=10.0):
     return rows
 
 
+def nonlinear_bias_sigma(times, b=3.44e-3, dt=0.1):
+    """The horizontal 1-sigma (m) at ``times`` of a random-constant accelerometer bias of 1-sigma ``b``
+    on every axis, due east (scenario "east"), from pyins' own nonlinear strapdown integration
+    (`strapdown.Integrator`, altitude held) instead of a linear error model: the covariance of a random
+    constant is the sum over the axes of the squared response to a bias b on that axis alone, so it is
+    sqrt(sum_i |dS_h,i|^2) over three integrations of IMU data (`sim.generate_imu` from the same arrays)
+    with b added to body axis i. To first order in b this is what both linear models compute; at
+    b = 3.44e-3 m/s^2 (errors of km on an Earth of 6400 km) the second-order part is ~1e-4.
+
+    pyins' linear model leaves out two terms that matter here (see the test and bench/README_error_model.md),
+    so this, not pyins' covariance, is the reference for this one source."""
+    from pyins import sim, strapdown, transform
+
+    tr = allanins.NavigationTrajectory.rhumb_line(3600.0, 55.0, 37.0, 10000.0, 250.0, 90.0, dt_s=dt)
+    t = np.asarray(tr.times)
+    smp = [tr.nav_sample(x) for x in t]
+    lla = np.column_stack([np.array([d["lat"] for d in smp]) / DEG, np.array([d["lon"] for d in smp]) / DEG,
+                           np.full(len(t), 10000.0)])
+    vel = np.array([d["v_n"] for d in smp])
+    rph = np.tile([0.0, 0.0, 90.0], (len(t), 1))
+    sq = np.zeros(len(times))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        truth, imu = sim.generate_imu(t, lla, rph, vel, sensor_type="increment")
+        for axis in range(3):
+            inc = strapdown.compute_increments_from_imu(imu, "increment")
+            inc[["dv_x", "dv_y", "dv_z"][axis]] += b * dt
+            nav = strapdown.Integrator(truth.iloc[0], with_altitude=False).integrate(inc)
+            err = transform.compute_state_difference(nav, truth)
+            for k, T in enumerate(times):
+                e = err.iloc[int(round(T / dt))][["north", "east"]].to_numpy(dtype=float)
+                sq[k] += float(e @ e)
+    return np.sqrt(sq)
+
+
 # (pyins' results stop one step before the end: the last check time is the last time both give at
 # 10 s steps; at coarser steps the nearest sample is used)
 CHECK_TIMES = {"stationary": [3600.0, 7200.0, 10800.0, 14390.0], "east": [900.0, 1800.0, 2700.0, 3590.0]}
@@ -158,6 +193,13 @@ def main():
     for name, src, t, a, b, q in rows:
         print(f"{name:<11} {src:<11} {t:7.0f} {a:12.2f} {b:12.2f} {q:7.4f}")
     print(f"worst |ratio - 1|: {max(abs(r[5] - 1) for r in rows) * 100:.2f} %")
+    east = [r for r in rows if r[0] == "east" and r[1] == "accel bias"]
+    ref = nonlinear_bias_sigma([r[2] for r in east])
+    print("\naccelerometer bias due east against pyins' nonlinear strapdown integration (the reference where "
+          "pyins' linear model leaves out two terms), m:")
+    print(f"{'t, s':>7} {'allanins':>12} {'pyins lin.':>12} {'nonlinear':>12} {'allanins/nl':>12} {'pyins/nl':>9}")
+    for (_n, _s, t, a, b, _q), r in zip(east, ref):
+        print(f"{t:7.0f} {a:12.2f} {b:12.2f} {r:12.2f} {a / r:12.5f} {b / r:9.4f}")
     if args.no_speed:
         return
     sp = speed(args.repeat)

@@ -35,16 +35,29 @@ def test_stationary_4h_at_55n_matches_source_by_source(rows):
             assert abs(ratio - 1) < 0.03, (src, t, ours, theirs)
 
 
-def test_eastbound_1h_matches_within_3_percent_but_the_last_minutes_of_the_accel_bias(rows):
-    # pyins' error model leaves out the velocity terms of the position-error kinematics (its
-    # F[DR, DR] is zero) and the change of the transport rate with latitude error; at 250 m/s these
-    # move the accelerometer-bias response by 1-4 % after 45 min. The nonlinear test below shows
-    # that allanins keeps the terms that the real navigation equations have.
+def test_eastbound_1h_matches_within_3_percent_source_by_source(rows):
+    # every source against pyins' covariance, but the accelerometer bias: see the next test
     for name, src, t, ours, theirs, ratio in rows:
-        if name != "east":
-            continue
-        limit = 0.05 if (src == "accel bias" and t > 2700) else 0.03
-        assert abs(ratio - 1) < limit, (src, t, ours, theirs)
+        if name == "east" and src != "accel bias":
+            assert abs(ratio - 1) < 0.03, (src, t, ours, theirs)
+
+
+def test_eastbound_accel_bias_against_pyins_own_nonlinear_integration(rows):
+    # pyins' linear error model leaves out the velocity terms of the position-error kinematics (its
+    # F[DR, DR] is zero) and the change of the transport rate with the latitude error; at 250 m/s these
+    # move its accelerometer-bias response by 3.4 % at the end of the hour. The reference for this
+    # source is therefore pyins' own nonlinear strapdown integration of the same trajectory with the
+    # bias added to each body axis in turn (compare_ins.nonlinear_bias_sigma, the covariance of a
+    # random constant as the root-sum-square of the three responses): allanins agrees with it to
+    # 3e-5, pyins' linear model does not, so the 3.4 % is theirs.
+    east = [r for r in rows if r[0] == "east" and r[1] == "accel bias"]
+    ref = compare_ins.nonlinear_bias_sigma([r[2] for r in east])
+    for (_n, _s, t, ours, theirs, _q), nl in zip(east, ref):
+        assert abs(ours / nl - 1) < 0.03, (t, ours, nl)   # the requirement
+        assert abs(ours / nl - 1) < 1e-3, (t, ours, nl)   # as measured: 3e-5 (second order in the bias)
+    # and pyins' linear model is the one that drifts off in the last quarter hour (1.03 at 3540 s)
+    t_last, theirs_last, nl_last = east[-1][2], east[-1][4], ref[-1]
+    assert t_last > 3500 and theirs_last / nl_last > 1.02, (t_last, theirs_last, nl_last)
 
 
 def test_local_level_matches_a_nonlinear_strapdown_integration():
