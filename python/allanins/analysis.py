@@ -33,7 +33,7 @@ from .progress import Progress
 
 __all__ = ["Analysis", "analyze", "DemoStudy", "demo_study", "UserError", "CHANNELS", "SENSORS",
            "paper_sensor_si", "make_sensor", "sensor_fields", "paper_trajectory", "propagate_study",
-           "position_table", "budget_text", "propagation_json"]
+           "position_table", "budget_text", "propagation_json", "flight_study", "flight_text", "flight_json"]
 
 # The article's Table 2 (MODEL.md section 2): per channel acc x, y, z, gyro x, y, z.
 PAPER_ARW_DEG_PER_SQRT_H = (0.021115, 0.037593, 0.0416113)
@@ -608,6 +608,129 @@ def _table2(fit, slopes, truth_eng: Dict[str, Sequence[float]]) -> str:
     return text_table(["parameter"] + list(CHANNELS), rows)
 
 
+# ---------------------------------------------------------------------------------------------------
+# a 1 h flight on the real Earth: the local-level model beside the article's flat one (issue 10 item 9)
+
+FLIGHT_SOURCES = ("accel_bias_instability", "gyro_bias_instability", "accel_vrw", "gyro_arw")
+FLIGHT_LABELS = {"accel_bias_instability": "accel B", "gyro_bias_instability": "gyro B", "accel_vrw": "VRW",
+                 "gyro_arw": "ARW", "total": "all four"}
+
+
+def flight_study(sensor_si: Optional[Dict[str, object]] = None, *, hours: float = 1.0, speed_m_s: float = 250.0,
+                 lat_deg: float = 55.0, lon_deg: float = 37.0, alt_m: float = 10000.0, dt: float = 1.0,
+                 every_s: float = 60.0) -> dict:
+    """Horizontal position errors of a flight due east, on both error models, source by source.
+
+    The flight: ``hours`` due east (a rhumb line along the parallel) at ``speed_m_s`` and ``alt_m`` from
+    (``lat_deg``, ``lon_deg``). The sensor: ``sensor_si`` (SensorErrors fields in the article's body
+    axes x forward, y up, z starboard), by default the article's Table 2 noise terms (N and B; no scale
+    factors: the flight is unaccelerated). Covariance 1-sigma of each source alone and of all four, at
+    every ``every_s`` seconds.
+
+    - ``article``: the article's flat, non-rotating model on a level flight at the same speed;
+    - ``local_level``: NED on WGS-84 with Earth rate, transport rate, Coriolis and Schuler feedback,
+      the vertical channel damped by a barometric altimeter. Its body axes are forward, right, down:
+      the article's y (up) sensor is its z, its z (starboard) sensor its y.
+
+    Returns a dict: ``t`` (s), ``article`` and ``local_level`` ({source or "total": horizontal 1-sigma
+    (n,), m; article sqrt(x^2 + z^2), local level sqrt(N^2 + E^2)}), ``schuler_period_s`` at the
+    flight's latitude and height, ``accel_bias_horizontal`` (m/s^2: the horizontal accelerometer B,
+    sqrt(B_x^2 + B_z^2)), ``schuler_bound_m`` = 2 b / omega_s^2 with that b (what an accelerometer
+    bias reaches on the Earth, at half the Schuler period), ``flat_bias_m`` = b t^2 / 2 (what it
+    reaches on the flat model), and the flight's parameters.
+    """
+    from . import _core, ins
+
+    if not (hours > 0 and speed_m_s >= 0 and dt > 0 and every_s > 0):
+        raise UserError("the flight needs hours > 0, speed_m_s >= 0, dt > 0 and every_s > 0")
+    t_end = float(hours) * 3600.0
+    fields = sensor_si if sensor_si is not None else {
+        k: v for k, v in paper_sensor_si().items() if k in FLIGHT_SOURCES}
+    unknown = [k for k in fields if k not in FLIGHT_SOURCES]
+    if unknown:
+        raise UserError(f"the flight takes the sources {', '.join(FLIGHT_SOURCES)}; got {', '.join(unknown)}")
+    fields = {k: np.broadcast_to(np.asarray(v, dtype=float), (3,)).copy() for k, v in fields.items()}
+    to_nav = {k: v[[0, 2, 1]] for k, v in fields.items()}  # article x fwd, y up, z stbd -> forward, right, down
+    flat = ins.LevelFlightTrajectory(float(speed_m_s))
+    nav = ins.NavigationTrajectory.rhumb_line(t_end, float(lat_deg), float(lon_deg), float(alt_m), float(speed_m_s),
+                                              90.0, dt_s=min(10.0, t_end))
+    t = np.arange(0.0, t_end + 0.5 * every_s, every_s)
+    t[-1] = min(t[-1], t_end)
+    out = {"t": t, "article": {}, "local_level": {}, "hours": float(hours), "speed_m_s": float(speed_m_s),
+           "lat_deg": float(lat_deg), "lon_deg": float(lon_deg), "alt_m": float(alt_m), "dt_s": float(dt),
+           "vertical": "baro", "sensor_si": {k: v.copy() for k, v in fields.items()}}
+    for src in FLIGHT_SOURCES + ("total",):
+        if src != "total" and src not in fields:
+            continue
+        pick = (lambda f: f) if src == "total" else (lambda f: {src: f[src]})
+        pa = ins.propagate(flat, ins.SensorErrors(**pick(fields)), t_end=t_end, dt=dt, mode="covariance")
+        pl = ins.propagate(nav, ins.SensorErrors(**pick(to_nav)), t_end=t_end, dt=dt, mode="covariance",
+                           model="local_level", vertical="baro")
+        a, ll = pa.at(t).dS, pl.at(t).dS
+        out["article"][src] = np.hypot(a[:, 0], a[:, 2])
+        out["local_level"][src] = np.hypot(ll[:, 0], ll[:, 1])
+    period = float(_core.schuler_period(float(lat_deg), float(alt_m)))
+    ws = 2.0 * math.pi / period
+    bias = fields.get("accel_bias_instability", np.zeros(3))
+    b = float(math.hypot(bias[0], bias[2]))
+    out.update(schuler_period_s=period, accel_bias_horizontal=b, schuler_bound_m=2.0 * b / ws ** 2,
+               flat_bias_m=b * t ** 2 / 2.0)
+    return out
+
+
+def flight_text(f: dict) -> str:
+    """The flight's tables: the growth of the horizontal errors on both models beside the Schuler bound,
+    and each source at the end."""
+    from .report import text_table
+
+    ab = "accel_bias_instability" in f["article"]
+    header = ["t, min", "article, all", "local level, all"]
+    if ab:
+        header += ["article, accel B", "b t^2/2", "local level, accel B", "2b/omega_s^2"]
+    rows = []
+    for i, t in enumerate(f["t"]):
+        if i != len(f["t"]) - 1 and abs(t / 300.0 - round(t / 300.0)) > 1e-9:
+            continue  # the table every 5 min (and the end); the plot and the JSON have every sample
+        row = [f"{t / 60:g}", _m(f["article"]["total"][i]), _m(f["local_level"]["total"][i])]
+        if ab:
+            row += [_m(f["article"]["accel_bias_instability"][i]), _m(f["flat_bias_m"][i]),
+                    _m(f["local_level"]["accel_bias_instability"][i]), _m(f["schuler_bound_m"])]
+        rows.append(row)
+    srcs = [s for s in FLIGHT_SOURCES + ("total",) if s in f["article"]]
+    end = [[FLIGHT_LABELS[s], _m(f["article"][s][-1]), _m(f["local_level"][s][-1]),
+            f"{f['local_level'][s][-1] / f['article'][s][-1]:.3f}" if f["article"][s][-1] > 0 else "-"] for s in srcs]
+    hours = f["hours"]
+    out = [f"A {hours:g} h flight on the real Earth: due east at {f['speed_m_s']:g} m/s, {f['alt_m']:g} m, from "
+           f"{f['lat_deg']:g} N {f['lon_deg']:g} E; the article's Table 2 noise terms (N, B as random constants); "
+           f"covariance 1-sigma of the horizontal position error, m.",
+           "article: its flat, non-rotating frame (level flight at the same speed), sqrt(x^2 + z^2); local level: "
+           "NED on WGS-84 with Earth rate, transport rate, Coriolis and Schuler feedback, baro-damped vertical "
+           "channel, sqrt(N^2 + E^2).",
+           text_table(header, rows)]
+    if ab:
+        half = f["schuler_period_s"] / 2.0
+        out.append(f"Schuler period here {f['schuler_period_s'] / 60:.2f} min. An accelerometer bias b = "
+                   f"{f['accel_bias_horizontal']:.4g} m/s^2 (horizontal) grows as b t^2 / 2 on the flat model "
+                   f"({_m(f['flat_bias_m'][-1])} m at {hours:g} h) but stays within 2 b / omega_s^2 = "
+                   f"{_m(f['schuler_bound_m'])} m on the Earth, reached at half the period ({half / 60:.1f} min).")
+    out += [f"each source alone at {hours:g} h, m:",
+            text_table(["source", "article", "local level", "ratio"], end)]
+    return "\n".join(out)
+
+
+def flight_json(f: dict) -> dict:
+    """The flight as a JSON-ready dict."""
+    return {"trajectory": {"hours": f["hours"], "course": "due east (rhumb line)", "speed_m_s": f["speed_m_s"],
+                           "lat_deg": f["lat_deg"], "lon_deg": f["lon_deg"], "alt_m": f["alt_m"]},
+            "dt_s": f["dt_s"], "mode": "covariance", "local_level_vertical": f["vertical"],
+            "sensor_si_article_axes": {k: list(map(float, v)) for k, v in f["sensor_si"].items()},
+            "t_s": list(map(float, f["t"])),
+            "horizontal_1sigma_m": {m: {k: list(map(float, v)) for k, v in f[m].items()}
+                                    for m in ("article", "local_level")},
+            "schuler_period_s": f["schuler_period_s"], "accel_bias_horizontal_m_s2": f["accel_bias_horizontal"],
+            "schuler_bound_m": f["schuler_bound_m"], "flat_accel_bias_m": list(map(float, f["flat_bias_m"]))}
+
+
 @dataclass
 class DemoStudy:
     """The article's study (MODEL.md) on a synthesized record: :func:`demo_study`.
@@ -621,6 +744,8 @@ class DemoStudy:
     fitted : {False: ..., True: ...} the same scenario with the fitted coefficients (resolved terms only /
         unresolved terms at their bounds); None with ``propagate=False``
     comparison : (text, json, largest relative difference) against the article's Table 3
+    flight : :func:`flight_study` of a 1 h flight on the real Earth with the article's Table 2 noise terms
+        (None with ``propagate=False``)
     """
 
     hours: float
@@ -632,6 +757,7 @@ class DemoStudy:
     scenario: Optional[dict] = None
     fitted: Optional[dict] = None
     comparison: Optional[tuple] = None
+    flight: Optional[dict] = None
     times: Sequence[float] = (100.0, 200.0, 300.0, 400.0, 500.0, 600.0)
 
     @property
@@ -704,6 +830,8 @@ class DemoStudy:
             c = st["covariance"]["states"][-1]
             rows.append([label] + [_m(v) for v in e[3:6]] + [_m(v) for v in c[3:6]])
         out.append(text_table(["sensor", "envelope S_x", "S_y", "S_z", "1-sigma S_x", "S_y", "S_z"], rows))
+        if self.flight is not None:
+            out += ["", flight_text(self.flight)]
         return "\n".join(out)
 
     def plot(self, outdir: str, *, psd: bool = False) -> List[str]:
@@ -723,6 +851,9 @@ class DemoStudy:
                                  title="The article's scenario: growth of the navigation errors",
                                  published={"t": np.array(PAPER_TABLE3_T), "dS": np.array(PAPER_TABLE3_DS)})
             files.append("errors.png")
+        if self.flight is not None:
+            plotting.plot_flight(self.flight, os.path.join(outdir, "flight.png"))
+            files.append("flight.png")
         return files
 
     def kalibr_yaml(self) -> str:
@@ -763,6 +894,7 @@ class DemoStudy:
                 "statement": "No reading of the article reproduces its published Table 3 exactly (MODEL.md section 4)."}
             doc["fitted_sensor_scenario"] = {
                 "unresolved_terms_at_upper_bounds": {"propagation": propagation_json(self.fitted[True], [600.0])}}
+        doc["flight"] = flight_json(self.flight) if self.flight is not None else None
         return doc
 
 
@@ -806,4 +938,7 @@ def demo_study(hours: float = 4.0, rate: float = 100.0, seed: int = 2018, *, pro
         fields.update({k: v for k, v in paper_sensor_si().items() if "scale_factor" in k})
         d.fitted[bounds] = propagate_study(traj, make_sensor(fields), 600.0, 0.01, ("envelope", "covariance"),
                                            [600.0], prog)
+    prog.start("a 1 h flight on both error models")
+    d.flight = flight_study()
+    prog.done()
     return d

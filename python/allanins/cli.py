@@ -225,8 +225,10 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Synthesize the article's 4 h, 100 Hz static record of three accelerometers and "
                                    "three gyros (its Table 2 values), compute the overlapping Allan deviations with "
                                    "intervals, fit and read the noise coefficients, propagate the article's "
-                                   "scenario (envelope and covariance) and compare with its published table.\n\n"
-                                   "Writes allan.png, errors.png, imu.yaml and demo.json into --out.")
+                                   "scenario (envelope and covariance) and compare with its published table; then fly 1 h on "
+                                   "the real Earth (local-level model) beside the article's flat model, with the "
+                                   "Schuler bound.\n\n"
+                                   "Writes allan.png, errors.png, flight.png, imu.yaml and demo.json into --out.")
     d.add_argument("--out", default="allanins-demo", metavar="DIR", help="output directory (default ./allanins-demo)")
     d.add_argument("--seed", type=int, default=2018, help="random seed of the synthesized record (default 2018)")
     d.add_argument("--hours", type=float, default=4.0, help="length of the record, h (default 4, as the article)")

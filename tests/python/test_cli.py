@@ -372,8 +372,16 @@ def test_demo_short_record(tmp_path):
     p = run("demo", "--hours", 0.5, "--out", out)
     assert "no reading of the article reproduces" in p.stdout.lower()
     doc = json.loads((out / "demo.json").read_text())
-    for name in ("allan.png", "errors.png", "imu.yaml", "demo.json"):
+    for name in ("allan.png", "errors.png", "flight.png", "imu.yaml", "demo.json"):
         assert (out / name).exists(), name
+    # the 1 h flight on the real Earth: the accelerometer bias within the Schuler bound, the flat model
+    # at b t^2 / 2 (values: tests/python/test_analysis.py)
+    fl = doc["flight"]
+    ll = np.array(fl["horizontal_1sigma_m"]["local_level"]["accel_bias_instability"])
+    assert ll.max() <= fl["schuler_bound_m"] * (1 + 1e-9) and ll.max() > 0.98 * fl["schuler_bound_m"]
+    np.testing.assert_allclose(fl["horizontal_1sigma_m"]["article"]["accel_bias_instability"], fl["flat_accel_bias_m"],
+                               rtol=1e-9, atol=1e-9)
+    assert "A 1 h flight on the real Earth" in p.stdout and "flight.png" in p.stdout
     fit = doc["fit"]
     true_N = [1.2997, 1.3055, 1.3086, 0.021115, 0.037593, 0.0416113]
     for c, want in zip(fit, true_N):
