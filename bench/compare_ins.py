@@ -166,7 +166,7 @@ def speed(repeat):
                               accel_vrw=1.3 / 60)
     out = {}
     for label, dt, mode in (("covariance 4 h at 10 ms", 0.01, "covariance"), ("envelope 4 h at 10 ms", 0.01, "envelope"),
-                            ("covariance 4 h at 1 s", 1.0, "covariance")):
+                            ("covariance 4 h at 1 s", 1.0, "covariance"), ("envelope 4 h at 1 s", 1.0, "envelope")):
         best = math.inf
         for _ in range(repeat):
             t0 = time.perf_counter()
@@ -177,11 +177,55 @@ def speed(repeat):
     return out
 
 
+def closed_forms():
+    """The closed forms of issue 10 with Earth rate off (vertical held), as rows (what, error): a north
+    accelerometer bias b gives dN = b / w_s^2 (1 - cos w_s t), 2 b / w_s^2 at half the period; an east
+    gyro bias eps gives dN = -R eps (t - sin(w_s t) / w_s); the Schuler period 2 pi / w_s from the zero
+    crossings of dV_N. w_s = sqrt(gamma / R_N) from WGS-84 (NIMA TR8350.2) written out here: Somigliana's
+    normal gravity gamma and the meridian radius R_N."""
+    a, f = 6378137.0, 1 / 298.257223563
+    e2 = f * (2 - f)
+    ge, gp = 9.7803253359, 9.8321849378
+    rows = []
+    for lat_deg in (0.0, 45.0, 70.0):
+        sl2 = math.sin(lat_deg * DEG) ** 2
+        gam = ge * (1 + ((1 - f) * gp / ge - 1) * sl2) / math.sqrt(1 - e2 * sl2)
+        rn = a * (1 - e2) / (1 - e2 * sl2) ** 1.5
+        ws = math.sqrt(gam / rn)
+        tr = allanins.NavigationTrajectory.stationary(12000.0, lat_deg, 20.0)
+        b, eps = 3.44e-3, 0.01 * DEG / 3600
+        r = allanins.propagate(tr, allanins.SensorErrors(accel_bias=[b, 0, 0]), t_end=12000.0, dt=1.0,
+                               model="local_level", earth_rate=False, vertical="held")
+        t = np.asarray(r.t)
+        peak = 2 * b / ws ** 2
+        dn = r.dS[:, 0]
+        rows.append((f"north accel bias {b:g} m/s^2 at {lat_deg:g} N: 2b/w_s^2 = {peak:.1f} m at half the period",
+                     abs(float(r.at(math.pi / ws).dS[0, 0]) / peak - 1)))
+        rows.append((f"  dN(t) over 0..12000 s, largest |error| / peak",
+                     float(np.max(np.abs(dn - b / ws ** 2 * (1 - np.cos(ws * t))))) / peak))
+        v = np.asarray(r.dV[:, 0])
+        i = np.nonzero(((v[1:-1] > 0) & (v[2:] <= 0)) | ((v[1:-1] < 0) & (v[2:] >= 0)))[0] + 1
+        cross = t[i] + (t[i + 1] - t[i]) * v[i] / (v[i] - v[i + 1])
+        period = float(np.mean(np.diff(cross))) * 2
+        rows.append((f"  Schuler period {period / 60:.3f} min (2 pi / w_s = {2 * math.pi / ws / 60:.3f} min)",
+                     abs(period * ws / (2 * math.pi) - 1)))
+        g = allanins.propagate(tr, allanins.SensorErrors(gyro_bias=[0, eps, 0]), t_end=12000.0, dt=1.0,
+                               model="local_level", earth_rate=False, vertical="held")
+        want = -rn * eps * (t - np.sin(ws * t) / ws)
+        rows.append((f"  east gyro bias 0.01 deg/h: dN = -R eps (t - sin(w_s t)/w_s), largest |error| / R eps 12000 s",
+                     float(np.max(np.abs(np.asarray(g.dS[:, 0]) - want))) / (rn * eps * 12000.0)))
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--no-speed", action="store_true")
     args = ap.parse_args()
+    print("closed forms, Earth rate off, vertical held (relative errors):")
+    for what, err in closed_forms():
+        print(f"  {what}: {err:.2e}")
+    print()
     try:
         import pyins  # noqa: F401
     except ImportError as exc:
@@ -192,7 +236,9 @@ def main():
     print(f"{'trajectory':<11} {'source':<11} {'t, s':>7} {'allanins':>12} {'pyins':>12} {'ratio':>7}")
     for name, src, t, a, b, q in rows:
         print(f"{name:<11} {src:<11} {t:7.0f} {a:12.2f} {b:12.2f} {q:7.4f}")
-    print(f"worst |ratio - 1|: {max(abs(r[5] - 1) for r in rows) * 100:.2f} %")
+    rest = [r for r in rows if not (r[0] == "east" and r[1] == "accel bias")]
+    print(f"worst |ratio - 1|: {max(abs(r[5] - 1) for r in rows) * 100:.2f} % (the east accelerometer bias); "
+          f"every other source: {max(abs(r[5] - 1) for r in rest) * 100:.2f} %")
     east = [r for r in rows if r[0] == "east" and r[1] == "accel bias"]
     ref = nonlinear_bias_sigma([r[2] for r in east])
     print("\naccelerometer bias due east against pyins' nonlinear strapdown integration (the reference where "
@@ -200,6 +246,7 @@ def main():
     print(f"{'t, s':>7} {'allanins':>12} {'pyins lin.':>12} {'nonlinear':>12} {'allanins/nl':>12} {'pyins/nl':>9}")
     for (_n, _s, t, a, b, _q), r in zip(east, ref):
         print(f"{t:7.0f} {a:12.2f} {b:12.2f} {r:12.2f} {a / r:12.5f} {b / r:9.4f}")
+    print(f"worst |allanins / nonlinear - 1|: {max(abs(a / r - 1) for (_n, _s, _t, a, _b, _q), r in zip(east, ref)) * 100:.4f} %")
     if args.no_speed:
         return
     sp = speed(args.repeat)

@@ -132,9 +132,9 @@ def propagation(fdp):
         if fdp.ConsumeBool():
             fields[name] = [fdp.ConsumeFloatInRange(-1e-2, 1e-2) for _ in range(fdp.PickValueInList([1, 3, 3, 2]))]
     if fdp.ConsumeBool():
-        # finite but absurd values (1e308 rad/sqrt(s)) propagate to NaN: a known finding, pinned as an
-        # expected failure in tests/python/test_fuzz_regressions.py; fuzzed up to 1e3 here
-        fields["gyro_arw"] = fdp.ConsumeFloatInRange(-1e3, 1e3)
+        # the whole double range: values beyond sensor_error_limit (1.16e77) are refused with a
+        # ValueError (they propagated to NaN before; tests/python/test_fuzz_regressions.py)
+        fields["gyro_arw"] = fdp.ConsumeFloatInRange(-1.79e308, 1.79e308)
     sensor = allanins.SensorErrors(**fields)
     dt = fdp.PickValueInList([0.01, 0.1, 0.5, 0.0, -0.1, 0.3])
     t_end = fdp.ConsumeFloatInRange(-1.0, 20.0)
