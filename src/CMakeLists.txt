@@ -16,6 +16,7 @@ else()
         allan.cpp
         confidence.cpp
         noise_fit.cpp
+        sensor_errors_from_fit.cpp
         error_model_double.cpp
         error_model_float.cpp)
     target_include_directories(allanins PUBLIC
