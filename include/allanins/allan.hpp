@@ -260,8 +260,14 @@ void to_phase(const Eigen::MatrixBase<Derived>& data, Eigen::Index c, DataType t
     integrate(v.data(), N, c, scale, u.data());
 }
 
-double statistic_value(Statistic st, const PhaseRecord& u, std::int64_t m, std::int64_t n,
-                              double tau0);
+double statistic_value(Statistic st, PhaseView u, std::int64_t m, std::int64_t n, double tau0);
+
+/// Turns the caller's @p buffer (n_samples + 1 doubles: buffer[0] scratch, buffer[1..n_samples] the
+/// samples of one channel) into its normalised phase record in place, and returns a view of it: for rate
+/// and increment input all n_samples + 1 elements (integrate() with x == u + 1), for phase input the
+/// n_samples elements from buffer + 1 (buffer[0] is left as it was).
+/// @throws invalid_argument naming the first non-finite sample (by its index among the samples).
+PhaseView phase_in_place(double* buffer, Eigen::Index n_samples, DataType type, double rate);
 
 }  // namespace detail
 
@@ -274,48 +280,22 @@ struct DeviationPlan {
     std::vector<double> sums;        ///< scratch of the overlapping sweep
 };
 
-/// Checks the arguments of deviation() and lays out its result (see deviation() for the errors).
+/// Checks the arguments of deviation() for @p rows samples of @p cols channels and lays out its result
+/// (see deviation() for the errors).
+DeviationPlan plan_deviation(Statistic s, std::int64_t rows, Eigen::Index cols, double rate, DataType type,
+                             const TauSpec& taus);
+
+/// plan_deviation() for the shape of @p data.
 template <typename Derived>
 DeviationPlan plan_deviation(Statistic s, const Eigen::MatrixBase<Derived>& data, double rate, DataType type,
                              const TauSpec& taus) {
     using Scalar = typename Derived::Scalar;
     static_assert(std::is_floating_point<Scalar>::value, "allanins: data must be float or double");
-    ALLANINS_CHECK(std::isfinite(rate) && rate > 0.0, "the sample rate must be positive and finite, got ", rate,
-                   " Hz");
-    ALLANINS_CHECK(data.cols() >= 1, "the data have no channel (0 columns)");
-    const std::int64_t N = data.rows();
-    const std::int64_t need = min_samples(s, type);
-    ALLANINS_CHECK(N >= need, name(s), " needs at least ", need, " ", data_type_name(type), " samples, got ", N);
-
-    const double tau0 = 1.0 / rate;
-    const std::int64_t nx = type == DataType::phase ? N : N + 1;
-    DeviationPlan plan;
-    AllanResult& r = plan.result;
-    r.statistic = s;
-    r.tau0 = tau0;
-    r.n_phase = nx;
-    r.m = make_grid(taus, tau0, max_averaging_factor(s, nx));
-    const auto M = static_cast<Eigen::Index>(r.m.size());
-
-    for (std::int64_t m : r.m)
-        plan.work += static_cast<double>(s == Statistic::adev || s == Statistic::hdev ? nx / m : nx);
-    ALLANINS_CHECK(plan.work * static_cast<double>(data.cols()) <= 2e12, "the tau grid asks for ", M,
-                   " averaging times over ", nx, " points: about ", plan.work * static_cast<double>(data.cols()),
-                   " operations; use a log-spaced grid (per_decade) instead");
-
-    r.taus.resize(M);
-    r.n.resize(M, data.cols());
-    r.dev.resize(M, data.cols());
-    for (Eigen::Index k = 0; k < M; ++k) {
-        r.taus[k] = static_cast<double>(r.m[static_cast<std::size_t>(k)]) * tau0;
-        r.n.row(k).setConstant(number_of_terms(s, nx, r.m[static_cast<std::size_t>(k)]));
-    }
-    plan.sums.resize(static_cast<std::size_t>(M));
-    return plan;
+    return plan_deviation(s, static_cast<std::int64_t>(data.rows()), data.cols(), rate, type, taus);
 }
 
 /// Column @p c of the plan's deviations, from that channel's phase record @p u.
-void deviation_from_phase(DeviationPlan& plan, const PhaseRecord& u, Eigen::Index c);
+void deviation_from_phase(DeviationPlan& plan, PhaseView u, Eigen::Index c);
 
 }  // namespace detail
 
@@ -340,6 +320,19 @@ AllanResult deviation(Statistic s, const Eigen::MatrixBase<Derived>& data, doubl
     }
     return std::move(plan.result);
 }
+
+/// @brief deviation() of one channel held in a caller-owned buffer, which it consumes: the samples are
+/// integrated in place into the channel's phase record, so that no copy of the channel is made (peak
+/// memory: the buffer).
+/// @param buffer    n_samples + 1 writable doubles: buffer[0] is scratch, buffer[1..n_samples] the
+///                  samples. On return it holds the normalised phase record (see the file's design note),
+///                  not the samples.
+/// @param n_samples number of samples (not counting the scratch element).
+/// @return the result of deviation() on those samples as one column (the same numbers).
+/// @throws invalid_argument for a null buffer, and for what deviation() refuses (a non-finite sample is
+///         named by its index among the samples, as channel 0).
+AllanResult deviation_in_place(Statistic s, double* buffer, Eigen::Index n_samples, double rate,
+                               DataType type = DataType::rate, const TauSpec& taus = TauSpec::octave());
 
 /// Overlapping Allan deviation (NIST SP 1065 eq. 11). See deviation().
 template <typename Derived>

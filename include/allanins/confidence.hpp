@@ -233,7 +233,7 @@ namespace detail {
 /// column @p c of @p alpha. Where the data are too short for any method, the previous tau's type is used.
 /// The same decisions as identify_noise() at each tau; the R(n) ratios that the B1 points need are
 /// computed afterwards, so that the threads share them rather than one thread taking them all.
-void identify_from_phase(const AllanResult& r, const PhaseRecord& u, Eigen::Index c, Eigen::MatrixXi& alpha);
+void identify_from_phase(const AllanResult& r, PhaseView u, Eigen::Index c, Eigen::MatrixXi& alpha);
 
 }  // namespace detail
 
@@ -303,6 +303,16 @@ DeviationWithConfidence deviation_with_confidence(Statistic s, const Eigen::Matr
     out.result = std::move(plan.result);
     return out;
 }
+
+/// @brief deviation_with_confidence() of one channel held in a caller-owned buffer, which it consumes
+/// (see deviation_in_place(): buffer[0] scratch, buffer[1..n_samples] the samples, integrated in place
+/// into the phase record that both the statistic and the noise identification read). The same results
+/// as deviation_with_confidence() on those samples, with no copy of the channel.
+/// @throws invalid_argument for what deviation_in_place() refuses, or a confidence level outside (0, 1).
+DeviationWithConfidence deviation_with_confidence_in_place(Statistic s, double* buffer, Eigen::Index n_samples,
+                                                           double rate, DataType type = DataType::rate,
+                                                           const TauSpec& taus = TauSpec::octave(),
+                                                           double cl = 0.683);
 
 }  // namespace allanins
 

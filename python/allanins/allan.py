@@ -19,7 +19,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["AllanResult", "oadev", "adev", "mdev", "tdev", "hdev", "ohdev", "deviation"]
+__all__ = ["AllanResult", "oadev", "adev", "mdev", "tdev", "hdev", "ohdev", "deviation", "deviation_in_place"]
 
 _DATA_TYPES = {"rate": "rate", "freq": "rate", "frequency": "rate", "increment": "increment", "phase": "phase"}
 _GRIDS = ("octave", "decade", "all")
@@ -147,6 +147,46 @@ def deviation(statistic: str, data, rate: float = 1.0, data_type: str = "rate",
         dev, n = dev[:, 0], n[:, 0]
     return AllanResult(statistic=statistic, taus=t, dev=dev, n=n, m=m, rate=float(rate),
                        data_type=_DATA_TYPES[data_type], n_phase=int(n_phase), **ci)
+
+
+def deviation_in_place(statistic: str, buffer: np.ndarray, rate: float = 1.0, data_type: str = "rate",
+                       taus: Union[str, int, np.ndarray] = "octave",
+                       confidence: Optional[float] = 0.683) -> AllanResult:
+    """One channel's statistic from a buffer that it consumes: no copy of the channel is made.
+
+    ``buffer`` is a writable, contiguous 1-D float64 array of n + 1 elements: ``buffer[0]`` is scratch,
+    ``buffer[1:]`` the n samples. The samples are integrated in place into the channel's phase record, so
+    that afterwards the buffer holds that record, not the samples. The result is that of
+    :func:`deviation` on ``buffer[1:]`` (1-D: one channel); the other parameters are as there.
+    Peak memory is the buffer, against the samples plus an n + 1 phase record for :func:`deviation`.
+
+    Raises
+    ------
+    TypeError
+        A buffer that is not a float64 numpy array.
+    ValueError
+        A buffer that is not 1-D, not contiguous, read-only or empty; and what :func:`deviation` refuses.
+    """
+    if confidence is not None and (not isinstance(confidence, Real) or isinstance(confidence, bool)
+                                   or not 0.0 < confidence < 1.0):
+        raise ValueError(f"confidence must be a level in (0, 1) or None, got {confidence!r}")
+    if not isinstance(rate, Real) or isinstance(rate, bool):
+        raise TypeError(f"rate must be a number (Hz), got {type(rate).__name__}")
+    if data_type not in _DATA_TYPES:
+        raise ValueError(f"data_type must be 'rate', 'increment' or 'phase', got {data_type!r}")
+    if not isinstance(buffer, np.ndarray):
+        raise TypeError(f"buffer must be a float64 numpy array (n + 1 elements: element 0 is scratch, elements "
+                        f"1..n the samples), got {type(buffer).__name__}")
+    grid, points, tau_list = _grid_args(taus)
+    out = _core.deviation_in_place(statistic, buffer, float(rate), _DATA_TYPES[data_type], grid, points, tau_list,
+                                   None if confidence is None else float(confidence))
+    t, m, dev, n, _tau0, n_phase = out[:6]
+    ci = {}
+    if confidence is not None:
+        edf, lo, hi, alpha = out[6:]
+        ci = dict(edf=edf[:, 0], dev_lo=lo[:, 0], dev_hi=hi[:, 0], alpha=alpha[:, 0], confidence=float(confidence))
+    return AllanResult(statistic=statistic, taus=t, dev=dev[:, 0], n=n[:, 0], m=np.asarray(m, dtype=np.int64),
+                       rate=float(rate), data_type=_DATA_TYPES[data_type], n_phase=int(n_phase), **ci)
 
 
 _PARAMS = """

@@ -523,9 +523,10 @@ def analyze(source, *, rate: Optional[float] = None, gyro=None, accel=None, time
     low_memory : bool, optional
         For a ``.npy`` file: read it one channel at a time (:func:`allanins.io.open_channels`) instead of
         whole. Default: when its samples would take more than half of the memory available. Either way
-        the Allan deviation runs one channel at a time on a contiguous channel; peak memory is then the
-        record's float64 block (not with ``low_memory``), its time column, and one channel's phase record
-        (``allanins._core`` integrates a channel into n + 1 doubles).
+        the Allan deviation runs one channel at a time on a contiguous channel. In memory, peak memory is
+        the record's float64 block, its time column and one channel's phase record (n + 1 doubles); with
+        ``low_memory``, the time column and one channel, read into an n + 1 buffer that the core integrates
+        in place into its phase record (:func:`allanins.allan.deviation_in_place`).
 
     Raises
     ------
@@ -578,11 +579,20 @@ def analyze(source, *, rate: Optional[float] = None, gyro=None, accel=None, time
     prog.start("Allan deviation with intervals")
     parts, psds, used = [], [], segments
     for c in range(rec.channel_count):  # one channel at a time, each contiguous: read in place
-        x = rec.column(c)
-        rc, used = io.oadev_segments(x, segments, timing.rate, rec.kind, confidence=confidence)
+        if isinstance(rec, io.ChannelRecord):
+            # read with a leading scratch slot and integrated in place: the channel is held once
+            buf = rec.column_buffer(c)
+            long_enough = [(a, b) for a, b in segments if b - a >= 16]  # as oadev_segments keeps them
+            psd = _psd_of_longest(buf[1:], long_enough, timing.rate, rec.kind) if long_enough else None
+            rc, used = io.oadev_segments_in_place(buf, segments, timing.rate, rec.kind, confidence=confidence)
+            del buf
+        else:
+            x = rec.column(c)
+            rc, used = io.oadev_segments(x, segments, timing.rate, rec.kind, confidence=confidence)
+            psd = _psd_of_longest(x, used, timing.rate, rec.kind)
+            del x
         parts.append(rc)
-        psds.append(_psd_of_longest(x, used, timing.rate, rec.kind))
-        del x
+        psds.append(psd)
         prog.update((c + 1) / rec.channel_count)
     r = io.stack_channels(parts)
     prog.done()

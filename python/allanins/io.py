@@ -27,6 +27,7 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 
 __all__ = ["ImuRecord", "ChannelRecord", "Timing", "parse_unit", "unit_to_si", "read_csv", "csv_to_npy", "open_channels",
+           "oadev_segments_in_place",
            "read_npy", "read_npz", "read_rosbag", "stack_channels",
            "load", "record_from_array", "read_trajectory", "check_timing", "contiguous_segments", "oadev_segments", "GYRO_RATE", "GYRO_INCREMENT", "ACCEL_RATE",
            "ACCEL_INCREMENT"]
@@ -1159,6 +1160,19 @@ class ChannelRecord:
             x *= self._factors[c]
         return x
 
+    def column_buffer(self, c: int) -> np.ndarray:
+        """Channel c in SI units with a leading scratch slot: a new float64 array of n + 1 elements whose
+        ``[1:]`` is :meth:`column`'s result and ``[0]`` is left unset, as
+        :func:`allanins.allan.deviation_in_place` (and :func:`oadev_segments_in_place`) consume it."""
+        from .columns import empty
+
+        buf = empty(self.n + 1)
+        x = _array_column(self._arr, self.path, self._cols[c], out=buf[1:])
+        _check_finite([x], [self.names[c]], self.path)
+        if self._factors[c] != 1.0:
+            x *= self._factors[c]
+        return buf
+
 
 def open_channels(path: str, **kw) -> ChannelRecord:
     """A ``.npy`` record (as :func:`read_npy` reads it: columns, units, time) to be read one channel at a
@@ -1652,6 +1666,31 @@ def oadev_segments(data: np.ndarray, segments: Sequence[Tuple[int, int]], rate: 
                                data_type, confidence, min_length)
 
 
+def oadev_segments_in_place(buffer: np.ndarray, segments: Sequence[Tuple[int, int]], rate: float, data_type: str,
+                            confidence: float = 0.683, min_length: int = 16):
+    """:func:`oadev_segments` of one channel held in ``buffer`` (n + 1 float64: ``buffer[0]`` scratch,
+    ``buffer[1:]`` the samples), which it consumes: each segment [a, b) is integrated in place in
+    ``buffer[a:b + 1]``, whose first element, sample a - 1, belongs to the segment before (already done).
+    The same results as ``oadev_segments(buffer[1:], ...)`` without a copy of the channel."""
+    from .allan import deviation_in_place
+
+    if not isinstance(buffer, np.ndarray) or buffer.ndim != 1:
+        raise TypeError("buffer must be a 1-D float64 array of n + 1 elements (element 0 is scratch)")
+    n = buffer.shape[0] - 1
+    order = sorted(segments)
+    for (a0, b0), (a1, _b1) in zip(order, order[1:]):
+        if a1 < b0:
+            raise ValueError(f"the segments ({a0}, {b0}) and ({a1}, {_b1}) overlap")
+    if order and (order[0][0] < 0 or order[-1][1] > n):
+        raise ValueError(f"the segments reach outside the {n} samples")
+
+    def part(a, b):
+        return deviation_in_place("oadev", buffer[a:b + 1], rate=rate, data_type=data_type, taus="octave",
+                                  confidence=confidence)
+
+    return _oadev_segments_one(buffer[1:].reshape(-1, 1), order, rate, data_type, confidence, min_length, part)
+
+
 def stack_channels(results):
     """One AllanResult (M x C) from per-channel results on the same grid (each M or M x 1)."""
     first = results[0]
@@ -1671,20 +1710,23 @@ def stack_channels(results):
     return res
 
 
-def _oadev_segments_one(data, segments, rate, data_type, confidence, min_length):
+def _oadev_segments_one(data, segments, rate, data_type, confidence, min_length, part=None):
     from . import _core
     from .allan import AllanResult, oadev
+
+    if part is None:
+        def part(a, b):
+            return oadev(data[a:b], rate=rate, data_type=data_type, taus="octave", confidence=confidence)
 
     used = [(a, b) for a, b in segments if b - a >= min_length]
     if not used:
         longest = max((b - a for a, b in segments), default=0)
         raise ValueError(f"no contiguous segment has {min_length} samples or more (the longest has {longest})")
     if len(used) == 1:
-        a, b = used[0]
-        r = oadev(data[a:b], rate=rate, data_type=data_type, taus="octave", confidence=confidence)
+        r = part(*used[0])
         r.extra["segments"] = used
         return r, used
-    parts = [oadev(data[a:b], rate=rate, data_type=data_type, taus="octave", confidence=confidence) for a, b in used]
+    parts = [part(a, b) for a, b in used]  # in order: an in-place part consumes the samples before its segment
     ms = sorted({int(m) for p in parts for m in p.m})
     C = data.shape[1]
     var = np.zeros((len(ms), C))

@@ -1,9 +1,11 @@
 // Bindings of the Allan-family statistics (allan.hpp). The Python layer (allanins/allan.py) normalises
 // the arguments; this layer takes a C-ordered N x C float64 or float32 array without copying it.
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +55,46 @@ py::tuple run_with_confidence(const std::string& stat, const Eigen::Ref<const Ro
     return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase, ci.edf, ci.dev_lo, ci.dev_hi, ci.alpha);
 }
 
+// One channel in a caller's float64 buffer of n + 1 elements (element 0 scratch, then the samples),
+// integrated in place: the buffer is consumed (it holds the phase record afterwards).
+py::tuple run_in_place(const std::string& stat, py::array buffer, double rate, const std::string& data_type,
+                       const std::string& grid, int points, const std::vector<double>& taus, std::optional<double> cl) {
+    const char* shape = " (n + 1 elements: element 0 is scratch, elements 1..n the samples)";
+    if (!buffer.dtype().is(py::dtype::of<double>()))
+        throw py::type_error("buffer must be a float64 array" + std::string(shape) + ", got dtype " +
+                             py::str(buffer.dtype()).cast<std::string>());
+    if (buffer.ndim() != 1)
+        throw py::value_error("buffer must be 1-D" + std::string(shape) + ", got " + std::to_string(buffer.ndim()) +
+                              " dimensions");
+    if (!(buffer.flags() & py::array::c_style))
+        throw py::value_error("buffer must be contiguous" + std::string(shape) + ", got a strided view");
+    if (!buffer.writeable())
+        throw py::value_error("buffer is read-only: it is integrated in place, so it must be writable" +
+                              std::string(shape));
+    if (buffer.size() < 1) throw py::value_error("buffer is empty" + std::string(shape));
+    auto* p = static_cast<double*>(buffer.mutable_data());
+    const Eigen::Index n = static_cast<Eigen::Index>(buffer.size()) - 1;
+    const Statistic s = parse_statistic(stat);
+    const DataType type = parse_data_type(data_type);
+    const TauSpec spec = parse_grid(grid, points, taus);
+    if (!cl) {
+        AllanResult r;
+        {
+            py::gil_scoped_release release;
+            r = deviation_in_place(s, p, n, rate, type, spec);
+        }
+        return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase);
+    }
+    DeviationWithConfidence out;
+    {
+        py::gil_scoped_release release;
+        out = deviation_with_confidence_in_place(s, p, n, rate, type, spec, *cl);
+    }
+    const AllanResult& r = out.result;
+    const ConfidenceResult& ci = out.confidence;
+    return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase, ci.edf, ci.dev_lo, ci.dev_hi, ci.alpha);
+}
+
 }  // namespace
 
 void bind_allan(py::module_& m) {
@@ -71,6 +113,14 @@ void bind_allan(py::module_& m) {
           py::arg("rate"), py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl"), cdoc);
     m.def("deviation_with_confidence", &run_with_confidence<float>, py::arg("statistic"), py::arg("data").noconvert(),
           py::arg("rate"), py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl"), cdoc);
+    m.def("deviation_in_place", &run_in_place, py::arg("statistic"), py::arg("buffer"), py::arg("rate"),
+          py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl") = py::none(),
+          "deviation_in_place(statistic, buffer, rate, data_type, grid, points, taus, cl=None)\n"
+          "    -> (taus, m, dev, n, tau0, n_phase[, edf, dev_lo, dev_hi, alpha])\n\n"
+          "One channel from a writable 1-D float64 buffer of n + 1 elements: element 0 is scratch, elements\n"
+          "1..n the samples. The buffer is integrated in place into the phase record and so consumed; no copy\n"
+          "of the channel is made. With cl, the intervals too (as deviation_with_confidence). Use\n"
+          "allanins.allan.deviation_in_place().");
     m.def(
         "max_averaging_factor",
         [](const std::string& stat, std::int64_t n_phase) { return max_averaging_factor(parse_statistic(stat), n_phase); },

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <allanins/allan.hpp>
+#include <allanins/confidence.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -348,6 +349,74 @@ TEST(LongRecord, PartsIntegrationMatchesTheDefinition) {
             EXPECT_NEAR(r.dev(static_cast<Eigen::Index>(k), 0), ref, 1e-11 * ref) << "m = " << r.m[k];
         }
     }
+}
+
+// The in-place entry points integrate a caller's buffer (scratch slot first, then the samples) into the
+// phase record and give the numbers of the ordinary path; a length above 64 x 16 takes the sixteen-part
+// integration, a short one the single running sum.
+TEST(InPlace, SameResultsAsTheOrdinaryPathAndConsumesTheBuffer) {
+    const std::vector<double> taus = {0.01, 0.02, 0.05, 0.64, 3.2, 25.0};  // up to the Hadamard family's m = N / 3
+    for (Eigen::Index N : {Eigen::Index{50}, Eigen::Index{8'009}}) {
+        const Eigen::VectorXd y = drifting_record(77, N, 9.80665, 1e-3, 1e-4);
+        for (DataType type : {DataType::rate, DataType::increment, DataType::phase}) {
+            const Eigen::VectorXd in = type == DataType::phase ? Eigen::VectorXd(cumulative_phase(y, 0.01).head(N))
+                                                               : type == DataType::increment ? Eigen::VectorXd(y * 0.01) : y;
+            for (Statistic s : {Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::tdev,
+                                Statistic::hdev, Statistic::ohdev}) {
+                const TauSpec grid = N > 1000 ? TauSpec::list(taus) : TauSpec::octave();
+                const auto ref = allanins::deviation_with_confidence(s, in, 100.0, type, grid, 0.9);
+                std::vector<double> buf(static_cast<std::size_t>(N + 1));
+                buf[0] = -12345.0;  // scratch: whatever it holds
+                std::copy(in.data(), in.data() + N, buf.begin() + 1);
+                const auto got = allanins::deviation_with_confidence_in_place(s, buf.data(), N, 100.0, type, grid, 0.9);
+                ASSERT_EQ(got.result.m, ref.result.m);
+                ASSERT_EQ(got.result.n_phase, ref.result.n_phase);
+                EXPECT_TRUE(got.result.n == ref.result.n);
+                EXPECT_TRUE(got.confidence.alpha == ref.confidence.alpha) << name(s);
+                for (Eigen::Index k = 0; k < ref.result.dev.rows(); ++k) {
+                    const double d = ref.result.dev(k, 0);
+                    EXPECT_NEAR(got.result.dev(k, 0), d, 1e-12 * d) << name(s) << " k = " << k;
+                    EXPECT_NEAR(got.confidence.dev_lo(k, 0), ref.confidence.dev_lo(k, 0), 1e-12 * d);
+                    EXPECT_NEAR(got.confidence.dev_hi(k, 0), ref.confidence.dev_hi(k, 0), 1e-12 * d);
+                    EXPECT_DOUBLE_EQ(got.confidence.edf(k, 0), ref.confidence.edf(k, 0));
+                }
+                // without the intervals, the same deviations again, from a fresh copy
+                std::copy(in.data(), in.data() + N, buf.begin() + 1);
+                const auto plain = allanins::deviation_in_place(s, buf.data(), N, 100.0, type, grid);
+                for (Eigen::Index k = 0; k < ref.result.dev.rows(); ++k)
+                    EXPECT_NEAR(plain.dev(k, 0), ref.result.dev(k, 0), 1e-12 * ref.result.dev(k, 0));
+                if (type != DataType::phase) {
+                    // consumed: the buffer now holds the phase record, u[0] = 0, u[k+1] - u[k] = y[k] - mean
+                    EXPECT_EQ(buf[0], 0.0);
+                    const double mean = in.mean();
+                    const double scale = type == DataType::increment ? 100.0 : 1.0;
+                    EXPECT_NEAR(buf[5] - buf[4], (in[4] - mean) * scale, 1e-9);
+                }
+            }
+        }
+    }
+}
+
+TEST(InPlace, RefusesWhatTheOrdinaryPathRefuses) {
+    std::vector<double> buf(101, 1.0);
+    EXPECT_THROW_NAMING([&] { allanins::deviation_in_place(Statistic::oadev, nullptr, 100, 100.0); }, "buffer",
+                        "null");
+    EXPECT_THROW_NAMING([&] { allanins::deviation_in_place(Statistic::oadev, buf.data(), 1, 100.0); },
+                        "oadev needs at least 2 rate samples, got 1");
+    EXPECT_THROW_NAMING([&] { allanins::deviation_in_place(Statistic::oadev, buf.data(), 100, -1.0); }, "rate",
+                        "got -1");
+    EXPECT_THROW_NAMING(
+        [&] { allanins::deviation_with_confidence_in_place(Statistic::oadev, buf.data(), 100, 100.0,
+                                                           DataType::rate, TauSpec::octave(), 1.5); },
+        "confidence level", "got 1.5");
+    buf[38] = NAN;  // sample 37
+    EXPECT_THROW_NAMING([&] { allanins::deviation_in_place(Statistic::oadev, buf.data(), 100, 100.0); },
+                        "sample 37 of channel 0 is not finite");
+    buf[38] = 1.0;
+    buf[12] = INFINITY;  // phase input: named before it is detrended
+    EXPECT_THROW_NAMING(
+        [&] { allanins::deviation_in_place(Statistic::oadev, buf.data(), 100, 100.0, DataType::phase); },
+        "sample 11 of channel 0 is not finite (inf)");
 }
 
 TEST(LongRecord, ModifiedAllanChainsMatchTheDefinition) {

@@ -153,6 +153,74 @@ def test_per_channel_allan_equals_the_multi_column_call():
     np.testing.assert_array_equal(got.n, want.n)
 
 
+@pytest.mark.parametrize("stat", ["oadev", "adev", "mdev", "tdev", "hdev", "ohdev"])
+@pytest.mark.parametrize("data_type", ["rate", "increment", "phase"])
+def test_in_place_deviation_equals_the_ordinary_one_and_consumes_the_buffer(stat, data_type):
+    rng = np.random.default_rng(11)
+    y = 9.81 + rng.standard_normal(20_011) * 1e-2 + np.cumsum(rng.standard_normal(20_011)) * 1e-5
+    x = np.cumsum(y) / RATE if data_type == "phase" else y
+    want = allanins.deviation(stat, x, rate=RATE, data_type=data_type, taus=4)
+    buf = np.empty(x.size + 1)
+    buf[0] = 7.0
+    buf[1:] = x
+    got = allanins.allan.deviation_in_place(stat, buf, rate=RATE, data_type=data_type, taus=4)
+    assert got.dev.shape == want.dev.shape == (len(want.taus),)
+    np.testing.assert_array_equal(got.m, want.m)
+    np.testing.assert_array_equal(got.n, want.n)
+    assert got.n_phase == want.n_phase
+    for key in ("dev", "dev_lo", "dev_hi", "edf"):
+        np.testing.assert_allclose(getattr(got, key), getattr(want, key), rtol=1e-12, atol=0)
+    np.testing.assert_array_equal(got.alpha, want.alpha)
+    if data_type == "rate":  # consumed: the buffer is now the phase record, the running sum of y - mean
+        assert buf[0] == 0.0
+        np.testing.assert_allclose(buf[1:6], np.cumsum(y[:5] - y.mean()), rtol=1e-9)
+    buf[1:] = x  # without the intervals, from a refilled buffer
+    plain = allanins.allan.deviation_in_place(stat, buf, rate=RATE, data_type=data_type, taus=4, confidence=None)
+    assert plain.edf is None
+    np.testing.assert_allclose(plain.dev, want.dev, rtol=1e-12, atol=0)
+
+
+def test_in_place_deviation_names_what_is_wrong_with_the_buffer():
+    f = allanins.allan.deviation_in_place
+    with pytest.raises(TypeError, match=r"buffer must be a float64 array .*element 0 is scratch.*got dtype float32"):
+        f("oadev", np.ones(100, np.float32), rate=RATE)
+    with pytest.raises(TypeError, match=r"buffer must be a float64 numpy array .*got list"):
+        f("oadev", [1.0] * 100, rate=RATE)
+    with pytest.raises(ValueError, match=r"buffer must be 1-D .*got 2 dimensions"):
+        f("oadev", np.ones((100, 2)), rate=RATE)
+    with pytest.raises(ValueError, match=r"buffer must be contiguous .*strided view"):
+        f("oadev", np.ones(200)[::2], rate=RATE)
+    ro = np.ones(100)
+    ro.flags.writeable = False
+    with pytest.raises(ValueError, match=r"buffer is read-only: it is integrated in place"):
+        f("oadev", ro, rate=RATE)
+    with pytest.raises(ValueError, match=r"buffer is empty"):
+        f("oadev", np.ones(0), rate=RATE)
+    with pytest.raises(ValueError, match=r"oadev needs at least 2 rate samples, got 1"):
+        f("oadev", np.ones(2), rate=RATE)
+    bad = np.ones(100)
+    bad[41] = np.nan  # sample 40
+    with pytest.raises(ValueError, match=r"sample 40 of channel 0 is not finite"):
+        f("oadev", bad, rate=RATE)
+
+
+def test_in_place_segments_equal_the_ordinary_ones():
+    rng = np.random.default_rng(8)
+    x = rng.standard_normal(30_000) * 1e-3 + np.cumsum(rng.standard_normal(30_000)) * 1e-6
+    segments = [(0, 9_000), (9_000, 9_010), (9_010, 21_000), (21_000, 30_000)]  # the 10-sample one is skipped
+    want, used = io.oadev_segments(x, segments, RATE, "rate")
+    buf = np.empty(x.size + 1)
+    buf[1:] = x
+    got, used2 = io.oadev_segments_in_place(buf, segments, RATE, "rate")
+    assert used2 == used == [(0, 9_000), (9_010, 21_000), (21_000, 30_000)]
+    for key in ("dev", "dev_lo", "dev_hi", "edf"):
+        np.testing.assert_allclose(getattr(got, key), getattr(want, key), rtol=1e-12, atol=0)
+    np.testing.assert_array_equal(got.n, want.n)
+    assert got.n_phase == want.n_phase
+    with pytest.raises(ValueError, match=r"overlap"):
+        io.oadev_segments_in_place(np.ones(101), [(0, 60), (50, 100)], RATE, "rate")
+
+
 def test_channel_by_channel_npy_analysis_equals_the_in_memory_one(tmp_path):
     path = tmp_path / "r.csv"
     _write_csv(path, 60_000)

@@ -61,4 +61,17 @@ struct PhaseAllocator {
 /// One channel's normalised phase record.
 using PhaseRecord = std::vector<double, PhaseAllocator<double>>;
 
+/// A read-only view of a phase record held elsewhere: a PhaseRecord, or a caller's buffer that was
+/// integrated in place (deviation_in_place()). It has what the sweeps and the noise identification read
+/// of a record: data(), size() and [].
+struct PhaseView {
+    const double* p = nullptr;
+    std::size_t n = 0;
+    PhaseView(const double* data, std::size_t size) noexcept : p(data), n(size) {}
+    PhaseView(const PhaseRecord& u) noexcept : p(u.data()), n(u.size()) {}  // NOLINT: implicit on purpose
+    const double* data() const noexcept { return p; }
+    std::size_t size() const noexcept { return n; }
+    double operator[](std::size_t i) const noexcept { return p[i]; }
+};
+
 }  // namespace allanins::detail

@@ -18,8 +18,62 @@ ALLANINS_INLINE double modified_allan_sum(const double* u, Eigen::Index nx, Eige
 }  // namespace detail
 
 namespace detail {
-ALLANINS_INLINE double statistic_value(Statistic st, const PhaseRecord& u, std::int64_t m, std::int64_t n,
-                              double tau0) {
+ALLANINS_INLINE DeviationPlan plan_deviation(Statistic s, std::int64_t rows, Eigen::Index cols, double rate,
+                                             DataType type, const TauSpec& taus) {
+    ALLANINS_CHECK(std::isfinite(rate) && rate > 0.0, "the sample rate must be positive and finite, got ", rate,
+                   " Hz");
+    ALLANINS_CHECK(cols >= 1, "the data have no channel (0 columns)");
+    const std::int64_t N = rows;
+    const std::int64_t need = min_samples(s, type);
+    ALLANINS_CHECK(N >= need, name(s), " needs at least ", need, " ", data_type_name(type), " samples, got ", N);
+
+    const double tau0 = 1.0 / rate;
+    const std::int64_t nx = type == DataType::phase ? N : N + 1;
+    DeviationPlan plan;
+    AllanResult& r = plan.result;
+    r.statistic = s;
+    r.tau0 = tau0;
+    r.n_phase = nx;
+    r.m = make_grid(taus, tau0, max_averaging_factor(s, nx));
+    const auto M = static_cast<Eigen::Index>(r.m.size());
+
+    for (std::int64_t m : r.m)
+        plan.work += static_cast<double>(s == Statistic::adev || s == Statistic::hdev ? nx / m : nx);
+    ALLANINS_CHECK(plan.work * static_cast<double>(cols) <= 2e12, "the tau grid asks for ", M,
+                   " averaging times over ", nx, " points: about ", plan.work * static_cast<double>(cols),
+                   " operations; use a log-spaced grid (per_decade) instead");
+
+    r.taus.resize(M);
+    r.n.resize(M, cols);
+    r.dev.resize(M, cols);
+    for (Eigen::Index k = 0; k < M; ++k) {
+        r.taus[k] = static_cast<double>(r.m[static_cast<std::size_t>(k)]) * tau0;
+        r.n.row(k).setConstant(number_of_terms(s, nx, r.m[static_cast<std::size_t>(k)]));
+    }
+    plan.sums.resize(static_cast<std::size_t>(M));
+    return plan;
+}
+
+ALLANINS_INLINE PhaseView phase_in_place(double* buffer, Eigen::Index n_samples, DataType type, double rate) {
+    const Eigen::Index N = n_samples;
+    double* x = buffer + 1;
+    if (type != DataType::phase) {
+        // integrate() reads each sample before it writes the phase point that takes its place
+        integrate(x, N, 0, type == DataType::increment ? rate : 1.0, buffer);
+        return {buffer, static_cast<std::size_t>(N + 1)};
+    }
+    Eigen::Map<Eigen::VectorXd> v(x, N);
+    // checked before the samples are overwritten, so that the error names the sample as given
+    if (!((v.array() * 0.0).sum() == 0.0)) throw_first_non_finite(x, N, 0);
+    const double x0 = v[0];
+    const double slope = (v[N - 1] - x0) / static_cast<double>(N - 1);
+    v = ((v.array() - x0) - slope * Eigen::ArrayXd::LinSpaced(N, 0.0, static_cast<double>(N - 1))) * rate;
+    ALLANINS_CHECK((v.array() * 0.0).sum() == 0.0,
+                   "the phase samples of channel 0 are too large to be detrended in double precision");
+    return {x, static_cast<std::size_t>(N)};
+}
+
+ALLANINS_INLINE double statistic_value(Statistic st, PhaseView u, std::int64_t m, std::int64_t n, double tau0) {
     const double* p = u.data();
     const auto nx = static_cast<Eigen::Index>(u.size());
     const double md = static_cast<double>(m), nd = static_cast<double>(n);
@@ -39,7 +93,7 @@ ALLANINS_INLINE double statistic_value(Statistic st, const PhaseRecord& u, std::
 }  // namespace detail
 
 namespace detail {
-ALLANINS_INLINE void deviation_from_phase(DeviationPlan& plan, const PhaseRecord& u, Eigen::Index c) {
+ALLANINS_INLINE void deviation_from_phase(DeviationPlan& plan, PhaseView u, Eigen::Index c) {
     AllanResult& r = plan.result;
     const Statistic s = r.statistic;
     const auto M = static_cast<Eigen::Index>(r.m.size());
@@ -67,5 +121,14 @@ ALLANINS_INLINE void deviation_from_phase(DeviationPlan& plan, const PhaseRecord
     }
 }
 }  // namespace detail
+
+ALLANINS_INLINE AllanResult deviation_in_place(Statistic s, double* buffer, Eigen::Index n_samples, double rate,
+                                               DataType type, const TauSpec& taus) {
+    ALLANINS_CHECK(buffer != nullptr, "the buffer is null");
+    detail::DeviationPlan plan = detail::plan_deviation(s, static_cast<std::int64_t>(n_samples), 1, rate, type, taus);
+    const detail::PhaseView u = detail::phase_in_place(buffer, n_samples, type, rate);
+    detail::deviation_from_phase(plan, u, 0);
+    return std::move(plan.result);
+}
 
 }  // namespace allanins

@@ -113,7 +113,7 @@ ALLANINS_INLINE ConfidenceResult confidence(const AllanResult& r, const Eigen::R
 }
 
 namespace detail {
-ALLANINS_INLINE void identify_from_phase(const AllanResult& r, const PhaseRecord& u, Eigen::Index c, Eigen::MatrixXi& alpha) {
+ALLANINS_INLINE void identify_from_phase(const AllanResult& r, PhaseView u, Eigen::Index c, Eigen::MatrixXi& alpha) {
     const Eigen::Index M = r.dev.rows();
     const Statistic s = r.statistic;
     const auto nx = static_cast<std::int64_t>(u.size());
@@ -163,5 +163,23 @@ ALLANINS_INLINE void identify_from_phase(const AllanResult& r, const PhaseRecord
     }
 }
 }  // namespace detail
+
+ALLANINS_INLINE DeviationWithConfidence deviation_with_confidence_in_place(Statistic s, double* buffer,
+                                                                           Eigen::Index n_samples, double rate,
+                                                                           DataType type, const TauSpec& taus,
+                                                                           double cl) {
+    ALLANINS_CHECK(cl > 0.0 && cl < 1.0, "the confidence level must be in (0, 1), got ", cl);
+    ALLANINS_CHECK(buffer != nullptr, "the buffer is null");
+    detail::DeviationPlan plan = detail::plan_deviation(s, static_cast<std::int64_t>(n_samples), 1, rate, type, taus);
+    const AllanResult& r = plan.result;
+    Eigen::MatrixXi alpha(r.dev.rows(), 1);
+    const detail::PhaseView u = detail::phase_in_place(buffer, n_samples, type, rate);
+    detail::deviation_from_phase(plan, u, 0);
+    detail::identify_from_phase(r, u, 0, alpha);
+    DeviationWithConfidence out;
+    out.confidence = confidence(r, alpha, cl);
+    out.result = std::move(plan.result);
+    return out;
+}
 
 }  // namespace allanins
