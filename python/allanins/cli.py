@@ -71,11 +71,14 @@ def _analyze(args: argparse.Namespace) -> int:
         exports = export.parse_formats(args.export) if args.export else []
     except ValueError as e:
         raise UserError(f"--export: {e}") from None
+    if args.low_memory and not (args.file.lower().endswith(".npy") and os.path.isfile(args.file)):
+        raise UserError(f"--low-memory reads a .npy file one channel at a time, got {args.file!r}; convert a CSV "
+                        f"first with `allanins convert IN.csv OUT.npy`")
     a = analyze(args.file, rate=args.rate, gyro=args.gyro, accel=args.accel, time=args.time,
                 gyro_unit=args.gyro_unit, accel_unit=args.accel_unit, kind=args.kind, time_unit=args.time_unit,
                 topic=args.topic, stamp=args.stamp, gaps=args.gaps, gap_factor=args.gap_factor,
                 confidence=args.confidence, tau_min=args.tau_min, tau_max=args.tau_max, simulate=args.simulate,
-                seed=args.seed, progress=prog)
+                seed=args.seed, progress=prog, low_memory=True if args.low_memory else None)
     print(f"allanins {__version__} analyze: {a.source}")
     print(a.summary())
     print()
@@ -103,6 +106,34 @@ def _analyze(args: argparse.Namespace) -> int:
                 files.append(os.path.basename(path))
     print()
     print(f"wrote {', '.join(files)} in {os.path.abspath(args.out)}")
+    return 0
+
+
+# ---------------------------------------------------------------------------------------------------
+# convert
+
+
+def _convert(args: argparse.Namespace) -> int:
+    from . import io
+
+    if not args.output.lower().endswith(".npy"):
+        raise UserError(f"the output must be a .npy file, got {args.output!r}")
+    if os.path.abspath(args.output) == os.path.abspath(args.input):
+        raise UserError(f"the output {args.output!r} is the input")
+    if args.input.lower().endswith((".npy", ".npz", ".bag", ".db3", ".mcap")) or os.path.isdir(args.input):
+        raise UserError(f"convert reads a CSV / text recording, got {args.input!r}")
+    prog = Progress(not args.quiet)
+    prog.start(f"converting {os.path.basename(args.input)}")
+    kw = io.csv_to_npy(args.input, args.output, gyro=args.gyro, accel=args.accel, time=args.time,
+                       gyro_unit=args.gyro_unit, accel_unit=args.accel_unit, kind=args.kind, rate=args.rate,
+                       time_unit=args.time_unit, progress=prog.update)
+    prog.done(f"({kw['rows']} rows)")
+    print(f"allanins {__version__} convert: {args.input} -> {args.output}")
+    print(f"  {kw['rows']} rows; columns {', '.join(kw['columns'])} (float64, Fortran order, SI: "
+          f"{'rad/s and m/s^2' if kw['kind'] == 'rate' else 'rad and m/s per tick'}, time in s)")
+    opts = [f"--{k.replace('_', '-')} {kw[k]}" for k in ("gyro", "accel", "time", "gyro_unit", "accel_unit", "kind",
+                                                         "rate") if kw.get(k) is not None]
+    print(f"  analyze it: allanins analyze {args.output} --low-memory {' '.join(opts)}")
     return 0
 
 
@@ -289,8 +320,35 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--export", default="", metavar="LIST",
                    help="also write the coefficients for these consumers, comma-separated, or 'all': "
                         "kalibr, openvins, vins, orbslam3, gtsam, px4, matlab, gnss-ins-sim, allanins")
+    a.add_argument("--low-memory", action="store_true",
+                   help="for a .npy: read one channel at a time and integrate it in place (peak memory about one "
+                        "channel, not the whole record); chosen by itself when the record would take more than "
+                        "half of the free memory. Convert a CSV first with `allanins convert`")
     a.add_argument("--quiet", action="store_true", help="no progress on stderr")
     a.set_defaults(func=_analyze)
+
+    v = sub.add_parser("convert", formatter_class=fmt, help="a CSV recording into a .npy for `analyze --low-memory`",
+                       description="Convert a CSV / text recording (as `analyze` reads it: columns, units, time) "
+                                   "into a .npy of its channels in SI, read and written in batches in bounded "
+                                   "memory, with a progress bar: float64 in Fortran order (each channel "
+                                   "contiguous), the time in s since the first sample when there is a time column, "
+                                   "then the accelerometers (m/s^2, or m/s per tick), then the gyros (rad/s, or "
+                                   "rad per tick).\n\n"
+                                   "For recordings larger than memory: `allanins analyze OUT.npy --low-memory` "
+                                   "then reads it one channel at a time. The command to use is printed.")
+    v.add_argument("input", metavar="IN", help="the CSV / text recording")
+    v.add_argument("output", metavar="OUT", help="the .npy to write (replaced if it exists; removed on an error)")
+    v.add_argument("--gyro", metavar="COLS", help="gyro columns, e.g. gx,gy,gz")
+    v.add_argument("--accel", metavar="COLS", help="accelerometer columns, e.g. ax,ay,az")
+    v.add_argument("--time", metavar="COL", help="time column (default: a column named t, time or timestamp)")
+    v.add_argument("--time-unit", default="auto", choices=("auto", "s", "ms", "us", "ns"),
+                   help="unit of the time column (default: from the header, else guessed from the steps)")
+    v.add_argument("--gyro-unit", metavar="UNIT", help="unit of the gyro columns: deg/s, rad/s, deg/h, deg, rad")
+    v.add_argument("--accel-unit", metavar="UNIT", help="unit of the accelerometer columns: m/s^2, g, mg, m/s")
+    v.add_argument("--kind", choices=("rate", "increment"), help="rates or increments per tick (default: from the units)")
+    v.add_argument("--rate", type=float, metavar="HZ", help="nominal sample rate, Hz (for a guessed time unit)")
+    v.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    v.set_defaults(func=_convert)
 
     q = sub.add_parser("propagate", formatter_class=fmt, help="INS errors of a sensor along a trajectory",
                        description="Propagate sensor errors through the strapdown INS error model (MODEL.md "

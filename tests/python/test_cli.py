@@ -60,11 +60,15 @@ def csv_record(tmp_path_factory):
 
 def test_help_on_every_command():
     out = run("--help").stdout
-    for cmd in ("demo", "analyze", "propagate"):
+    for cmd in ("demo", "analyze", "propagate", "convert"):
         assert cmd in out
     assert "--out" in run("demo", "--help").stdout
     h = run("analyze", "--help").stdout
-    for opt in ("--gyro", "--accel", "--gyro-unit", "--accel-unit", "--kind", "--rate", "--time", "--gaps"):
+    for opt in ("--gyro", "--accel", "--gyro-unit", "--accel-unit", "--kind", "--rate", "--time", "--gaps",
+                "--low-memory"):
+        assert opt in h
+    h = run("convert", "--help").stdout
+    for opt in ("IN", "OUT", "--gyro", "--accel", "--gyro-unit", "--accel-unit", "--time", "--quiet", "Fortran"):
         assert opt in h
     h = run("propagate", "--help").stdout
     for opt in ("--sensor", "--trajectory", "--t-end", "--dt", "--mode"):
@@ -119,6 +123,48 @@ def test_analyze_csv_numbers(csv_record, tmp_path):
     lo = np.array(allan["channels"][3]["dev_lo_si"])
     hi = np.array(allan["channels"][3]["dev_hi_si"])
     assert np.all(lo < gx) and np.all(gx < hi)
+
+
+def test_convert_then_analyze_low_memory_gives_the_numbers_of_the_csv(csv_record, tmp_path):
+    npy = tmp_path / "imu.npy"
+    units = ("--gyro", "gx,gy,gz", "--accel", "ax,ay,az", "--gyro-unit", "deg/s", "--accel-unit", "g")
+    p = run("convert", csv_record, npy, *units, "--time", "time")
+    assert "convert: " in p.stdout and "179991 rows; columns t, ax, ay, az, gx, gy, gz" in p.stdout
+    assert "converting imu.csv" in p.stderr  # the progress bar
+    arr = np.load(npy)
+    assert arr.shape == (179_991, 7) and np.isfortran(arr)
+    assert arr[0, 0] == 0.0 and arr[1, 0] == pytest.approx(0.01)
+    cmd = next(ln for ln in p.stdout.splitlines() if "analyze it:" in ln).split("allanins analyze ", 1)[1].split()
+    assert cmd[:2] == [str(npy), "--low-memory"]
+    assert "--gyro-unit rad/s" in " ".join(cmd) and "--time 0" in " ".join(cmd)
+    opts = ("--rate", RATE, "--simulate", 0, "--no-plot", "--quiet")
+    run("analyze", *cmd, *opts, "--out", tmp_path / "lazy")
+    run("analyze", csv_record, *units, "--time", "time", *opts, "--out", tmp_path / "whole")
+    lazy = json.loads((tmp_path / "lazy" / "analysis.json").read_text())
+    whole = json.loads((tmp_path / "whole" / "analysis.json").read_text())
+    assert len(lazy["segments"]["used"]) == len(whole["segments"]["used"]) == 3  # the gaps, split in place
+    assert len(lazy["allan"]["channels"]) == 6
+    for a, b in zip(lazy["allan"]["channels"], whole["allan"]["channels"]):
+        for key in ("dev_si", "dev_lo_si", "dev_hi_si"):
+            np.testing.assert_allclose(a[key], b[key], rtol=1e-9, atol=0)  # the CSV's %.12g, once in SI
+
+
+def test_low_memory_and_convert_refuse_what_they_cannot_do(csv_record, tmp_path):
+    p = run("analyze", csv_record, "--low-memory", "--gyro-unit", "deg/s", "--accel-unit", "g", "--out",
+            tmp_path / "o", check=False)
+    assert p.returncode == 2
+    line = error_line(p)
+    assert "--low-memory reads a .npy file" in line and "allanins convert IN.csv OUT.npy" in line
+    assert not (tmp_path / "o").exists()
+    p = run("convert", csv_record, tmp_path / "x.txt", check=False)
+    assert p.returncode == 2 and "the output must be a .npy file, got" in error_line(p)
+    p = run("convert", csv_record, csv_record, check=False)
+    assert p.returncode == 2 and "must be a .npy" in error_line(p)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,gx,gy,gz,ax,ay,az\n0,1,2,3,4,5,6\n0.01,1,2,x,4,5,6\n")
+    p = run("convert", bad, tmp_path / "bad.npy", "--gyro-unit", "rad/s", "--accel-unit", "m/s^2", check=False)
+    assert p.returncode == 2 and "bad.csv" in error_line(p) and "line 3" in error_line(p)
+    assert not (tmp_path / "bad.npy").exists()
 
 
 def test_analyze_yaml_is_valid_yaml(csv_record, tmp_path):
