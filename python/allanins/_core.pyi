@@ -8,7 +8,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'confidence', 'deviation', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'welch_psd']
+__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'confidence', 'deviation', 'deviation_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'welch_psd']
 class InvalidArgument(ValueError):
     pass
 class ScaleFactorInput:
@@ -499,6 +499,16 @@ def deviation(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.
     deviation(statistic, data, rate, data_type, grid, points, taus) -> (taus, m, dev, n, tau0, n_phase)
     
     Low-level entry point; use allanins.oadev() and friends. data is a C-ordered N x C array.
+    """
+def deviation_in_place(statistic: str, buffer: numpy.ndarray, rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex | None = None) -> tuple:
+    """
+    deviation_in_place(statistic, buffer, rate, data_type, grid, points, taus, cl=None)
+        -> (taus, m, dev, n, tau0, n_phase[, edf, dev_lo, dev_hi, alpha])
+    
+    One channel from a writable 1-D float64 buffer of n + 1 elements: element 0 is scratch, elements
+    1..n the samples. The buffer is integrated in place into the phase record and so consumed; no copy
+    of the channel is made. With cl, the intervals too (as deviation_with_confidence). Use
+    allanins.allan.deviation_in_place().
     """
 @typing.overload
 def deviation_with_confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
