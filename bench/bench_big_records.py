@@ -15,7 +15,8 @@ copy of the samples, N x channels x 8 bytes; the ratio is (peak - baseline) / 1 
   io.csv_to_npy.
 * analyze: white noise written in chunks to a Fortran-ordered .npy (channel after channel, as
   io.csv_to_npy writes), analysed whole ("memory": read into one channel-major block) and one channel
-  at a time ("channels": low_memory=True, io.open_channels), without the simulation check (--simulate).
+  at a time ("channels": low_memory=True, io.open_channels: each channel read into an n + 1 buffer that
+  the core integrates in place), without the simulation check (--simulate).
 
 Scratch files go to --dir (default: a temporary directory) and are deleted at the end.
 """
@@ -125,6 +126,7 @@ def main() -> int:
     args = ap.parse_args()
     scratch = tempfile.mkdtemp(prefix="allanins-bench-", dir=args.dir)
     t_start = time.perf_counter()
+    print("load average at the start (1, 5, 15 min): %.2f %.2f %.2f on %d cores" % (*os.getloadavg(), os.cpu_count()))
     try:
         if not args.no_csv:
             path = os.path.join(scratch, "rec.csv")
@@ -162,6 +164,7 @@ def main() -> int:
             os.remove(path)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+    print("load average at the end (1, 5, 15 min): %.2f %.2f %.2f" % os.getloadavg())
     print(f"\n(bench run time {time.perf_counter() - t_start:.0f} s)")
     return 0
 
