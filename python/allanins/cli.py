@@ -243,6 +243,19 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+def _add_column_options(p: argparse.ArgumentParser, gyro_help: str) -> None:
+    """The options that pick a recording's columns and units (analyze and convert read it alike)."""
+    p.add_argument("--gyro", metavar="COLS", help=gyro_help)
+    p.add_argument("--accel", metavar="COLS", help="accelerometer columns, e.g. ax,ay,az")
+    p.add_argument("--time", metavar="COL", help="time column (default: a column named t, time or timestamp)")
+    p.add_argument("--time-unit", default="auto", choices=("auto", "s", "ms", "us", "ns"),
+                   help="unit of the time column (default: from the header's [unit] or the step size)")
+    p.add_argument("--gyro-unit", metavar="UNIT", help="unit of the gyro columns: deg/s, rad/s, deg/h, deg, rad")
+    p.add_argument("--accel-unit", metavar="UNIT", help="unit of the accelerometer columns: m/s^2, g, mg, m/s")
+    p.add_argument("--kind", choices=("rate", "increment"),
+                   help="rates or increments per tick (implied by the units; checked if given)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     fmt = argparse.RawDescriptionHelpFormatter
     p = _Parser(prog="allanins", formatter_class=fmt,
@@ -285,15 +298,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "Writes imu.yaml, allan.png and analysis.json into --out; analysis.json is valid "
                                    "input to `allanins propagate --sensor`.")
     a.add_argument("file", metavar="FILE", help="the recording")
-    a.add_argument("--gyro", metavar="COLS", help="gyro columns, e.g. gx,gy,gz (names, or 0-based indices for .npy)")
-    a.add_argument("--accel", metavar="COLS", help="accelerometer columns, e.g. ax,ay,az")
-    a.add_argument("--time", metavar="COL", help="time column (default: a column named t, time or timestamp)")
-    a.add_argument("--time-unit", default="auto", choices=("auto", "s", "ms", "us", "ns"),
-                   help="unit of the time column (default: from the header's [unit] or the step size)")
-    a.add_argument("--gyro-unit", metavar="UNIT", help="unit of the gyro columns: deg/s, rad/s, deg/h, deg, rad")
-    a.add_argument("--accel-unit", metavar="UNIT", help="unit of the accelerometer columns: m/s^2, g, mg, m/s")
-    a.add_argument("--kind", choices=("rate", "increment"),
-                   help="rates or increments per tick (implied by the units; checked if given)")
+    _add_column_options(a, "gyro columns, e.g. gx,gy,gz (names, or 0-based indices for .npy)")
     a.add_argument("--rate", type=float, metavar="HZ",
                    help="nominal sample rate, Hz (required without a time column; with one, the reference for gaps)")
     a.add_argument("--topic", help="ROS bag: the sensor_msgs/Imu topic (needed if there are several)")
@@ -338,14 +343,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "then reads it one channel at a time. The command to use is printed.")
     v.add_argument("input", metavar="IN", help="the CSV / text recording")
     v.add_argument("output", metavar="OUT", help="the .npy to write (replaced if it exists; removed on an error)")
-    v.add_argument("--gyro", metavar="COLS", help="gyro columns, e.g. gx,gy,gz")
-    v.add_argument("--accel", metavar="COLS", help="accelerometer columns, e.g. ax,ay,az")
-    v.add_argument("--time", metavar="COL", help="time column (default: a column named t, time or timestamp)")
-    v.add_argument("--time-unit", default="auto", choices=("auto", "s", "ms", "us", "ns"),
-                   help="unit of the time column (default: from the header, else guessed from the steps)")
-    v.add_argument("--gyro-unit", metavar="UNIT", help="unit of the gyro columns: deg/s, rad/s, deg/h, deg, rad")
-    v.add_argument("--accel-unit", metavar="UNIT", help="unit of the accelerometer columns: m/s^2, g, mg, m/s")
-    v.add_argument("--kind", choices=("rate", "increment"), help="rates or increments per tick (default: from the units)")
+    _add_column_options(v, "gyro columns, e.g. gx,gy,gz")
     v.add_argument("--rate", type=float, metavar="HZ", help="nominal sample rate, Hz (for a guessed time unit)")
     v.add_argument("--quiet", action="store_true", help="no progress on stderr")
     v.set_defaults(func=_convert)
