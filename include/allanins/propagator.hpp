@@ -23,16 +23,22 @@
 ///   white VRW / ARW (PSD n^2), the rate random walks and the Gauss-Markov drivers.
 /// - Each step integrates by RK4 with the sample held over the step: pass the sample at mid-step for
 ///   second-order accuracy in a time-varying trajectory (exact for a constant one, to RK4's order).
+///   A Gauss-Markov state whose correlation time T is shorter than 4 dt (where RK4 on -x / T loses
+///   accuracy, and diverges beyond dt / T = 2.79) is instead decoupled from the navigation states and
+///   advanced by its exact discretisation, phi = exp(-dt / T) and variance sigma^2 (1 - phi^2), with
+///   its cross-covariance in closed form (advance_stiff): stable and exact in that part for any dt / T.
 /// - Quantization is an output error, added to covariance() (not to the state).
 
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "allanins/config.hpp"
 #include "allanins/error_dynamics.hpp"
@@ -259,14 +265,104 @@ private:
             const MatrixX FP = Fa(t) * P;
             return FP + FP.transpose() + Q;
         };
-        x_ = rk4_step(rhs_x, t_, x_, dt);
-        P_ = rk4_step(rhs_P, t_, P_, dt);
+        // Gauss-Markov states with dt / T > stiff_ratio are stiff for RK4 (unstable beyond 2.79): they
+        // are decoupled and advanced exactly (see the file note); the others stay in the RK4 step.
+        std::vector<int> stiff;
+        std::vector<Scalar> lam;
+        auto collect = [&](int at, const Vector3& tau) {
+            if (at < 0) return;
+            for (int a = 0; a < 3; ++a)
+                if (dt > stiff_ratio * tau(a)) {
+                    stiff.push_back(at + a);
+                    lam.push_back(Scalar(1) / tau(a));
+                }
+        };
+        collect(i_ma_, gm_.accel_tau);
+        collect(i_mg_, gm_.gyro_tau);
+        if (stiff.empty()) {
+            x_ = rk4_step(rhs_x, t_, x_, dt);
+            P_ = rk4_step(rhs_P, t_, P_, dt);
+        } else {
+            advance_stiff(dt, Fa, Fa0, Q, stiff, lam);
+        }
         P_ = (P_ + P_.transpose()) / Scalar(2);
         ++k_;
         t_ += dt;
         G9_ = G.template topRows<9>();
         have_G_ = true;
     }
+
+    /// The step with stiff Gauss-Markov states S (rates lam = 1 / T). With F the navigation block held
+    /// over the step and b_j the column through which state j drives the navigation states, the change
+    /// of variables y = x - K m_S, (F + lam_j I) k_j = -b_j, removes the coupling: y' = F y + (non-stiff
+    /// sensor states) - K w_S, and m_j' = -lam_j m_j + w_j on its own. Then, over the step:
+    ///  - m_j: exact, phi_j = exp(-lam_j dt), variance phi_j^2 P + sigma_j^2 (1 - phi_j^2);
+    ///  - the non-stiff part (y and the other sensor states): RK4, as without stiff states;
+    ///  - the cross-covariance p_j of the non-stiff part with m_j, p_j' = (A - lam_j) p_j + q_j:
+    ///    p_j(dt) = phi_j Phi_A p_j(0) + [(lam_j I - F)^-1 (I - phi_j e^{F dt}) q_j; 0] (q_j = -k_j q_w,j
+    ///    lives in the navigation rows; e^{F dt} to RK4's order);
+    /// and back to x = y + K m_S. Exact in the Gauss-Markov part for any dt / T.
+    template <typename FaFn>
+    void advance_stiff(Scalar dt, const FaFn& Fa, const MatrixX& Fa0, const MatrixX& Q, const std::vector<int>& S,
+                       const std::vector<Scalar>& lam) {
+        const int N = n_nav_, ns = static_cast<int>(S.size());
+        const MatrixX F = Fa0.topLeftCorner(N, N);
+        MatrixX T = MatrixX::Identity(n_, n_), K(N, ns);
+        for (int j = 0; j < ns; ++j) {
+            const MatrixX A = F + lam[j] * MatrixX::Identity(N, N);
+            const Eigen::PartialPivLU<MatrixX> lu(A);
+            ALLANINS_CHECK(lu.rcond() > Scalar(1e3) * std::numeric_limits<Scalar>::epsilon(),
+                           "ErrorPropagator::step: Gauss-Markov correlation time ", Scalar(1) / lam[j],
+                           " s resonates with the navigation dynamics (F + I / T singular); change dt or T");
+            K.col(j) = lu.solve(-Fa0.block(0, S[j], N, 1));
+            T.block(0, S[j], N, 1) = -K.col(j);
+        }
+        // the non-stiff dynamics: no coupling to S, no dynamics of S
+        MatrixX mask = MatrixX::Ones(n_, n_);
+        for (int j : S) {
+            mask.row(j).setZero();
+            mask.col(j).setZero();
+        }
+        const MatrixX Qz = T * Q * T.transpose();
+        const MatrixX Qs = Qz.cwiseProduct(mask);
+        auto Fs = [&](Scalar t) -> MatrixX { return Fa(t).cwiseProduct(mask); };
+        VectorX z = T * x_;
+        MatrixX Pz = T * P_ * T.transpose();
+        auto rhs_z = [&](Scalar t, const VectorX& v) -> VectorX { return Fs(t) * v; };
+        auto rhs_Pz = [&](Scalar t, const MatrixX& P) -> MatrixX {
+            const MatrixX FP = Fs(t) * P;
+            return FP + FP.transpose() + Qs;
+        };
+        z = rk4_step(rhs_z, t_, z, dt);
+        const MatrixX PSS = Pz(S, S);
+        Pz = rk4_step(rhs_Pz, t_, Pz, dt);  // non-stiff block; the columns of S: their homogeneous part
+        // e^{F dt} to RK4's order
+        const MatrixX Fh = F * dt, I = MatrixX::Identity(N, N);
+        const MatrixX EF = I + Fh * (I + Fh / Scalar(2) * (I + Fh / Scalar(3) * (I + Fh / Scalar(4))));
+        for (int j = 0; j < ns; ++j) {
+            const Scalar phi = std::exp(-lam[j] * dt);
+            z(S[j]) *= phi;
+            VectorX col = phi * Pz.col(S[j]);
+            const VectorX q = Qz.block(0, S[j], N, 1);
+            col.head(N) += (lam[j] * I - F).partialPivLu().solve((I - phi * EF) * q);
+            Pz.col(S[j]) = col;
+            Pz.row(S[j]) = col.transpose();
+        }
+        for (int i = 0; i < ns; ++i)
+            for (int j = 0; j < ns; ++j) {
+                const Scalar pi = std::exp(-lam[i] * dt), pj = std::exp(-lam[j] * dt);
+                // q_w,j / (2 lam_j) = sigma_j^2: Qz(S, S) = Q(S, S), diagonal
+                Pz(S[i], S[j]) = pi * pj * PSS(i, j) + (i == j ? Q(S[i], S[i]) / (Scalar(2) * lam[i]) * (Scalar(1) - pi * pi) : Scalar(0));
+            }
+        MatrixX Ti = MatrixX::Identity(n_, n_);
+        for (int j = 0; j < ns; ++j) Ti.block(0, S[j], N, 1) = K.col(j);
+        x_ = Ti * z;
+        P_ = Ti * Pz * Ti.transpose();
+    }
+
+    /// dt / T above which a Gauss-Markov state is advanced exactly instead of by RK4 (whose relative
+    /// error on exp(-dt / T) is below (dt / T)^5 / 120 = 8e-6 there).
+    static constexpr Scalar stiff_ratio = Scalar(0.25);
 
     SensorErrors<Scalar> s_;
     ModelOptions<Scalar> o_;

@@ -89,6 +89,79 @@ TEST(Propagator, GaussMarkovBiasHasItsClosedForm) {
     }
 }
 
+// Level, non-rotating article model, accel Gauss-Markov bias (sigma, T) on x from its stationary
+// distribution: dV_x = -int b, so Var dV_x(t) = 2 sigma^2 T^2 (t / T - 1 + exp(-t / T)),
+// |Cov(dV_x, b)(t)| = sigma^2 T (1 - exp(-t / T)), Var b = sigma^2. Checked at T << dt, T ~ dt (both
+// sides of the switch to the exact Gauss-Markov step, dt / T = 0.25) and T >> dt.
+void expect_gauss_markov_closed_form(double T, double dt, int steps, double tol) {
+    const LevelFlightTrajectory<double> lf(100, 0);
+    const double sigma = 2e-3;
+    GaussMarkovBiasesd gm;
+    gm.accel_sigma << sigma, 0, 0;
+    gm.accel_tau << T, 1, 1;
+    ErrorPropagatord p(SensorErrorsd{}, ModelOptions<double>{}, gm);
+    ASSERT_EQ(p.state_names().front(), "accel_gauss_markov");
+    const int im = p.state_offsets().front();
+    for (int k = 1; k <= steps; ++k) {
+        p.step(dt, lf.sample(0));
+        if (k % (steps / 4) != 0) continue;
+        const double t = dt * k, e = std::exp(-t / T);
+        const double var_v = 2 * sigma * sigma * T * T * (t / T - 1 + e);
+        const auto& P = p.augmented_covariance();
+        ASSERT_TRUE(P.allFinite()) << "T = " << T << " t = " << t;
+        EXPECT_NEAR(p.covariance()(0, 0) / var_v, 1.0, tol) << "T = " << T << " t = " << t;
+        EXPECT_NEAR(std::abs(P(0, im)) / (sigma * sigma * T * (1 - e)), 1.0, tol) << "T = " << T << " t = " << t;
+        EXPECT_NEAR(P(im, im) / (sigma * sigma), 1.0, 1e-12) << "T = " << T << " t = " << t;
+        EXPECT_NEAR(P(im + 1, im + 1), 0.0, 1e-30);
+    }
+}
+
+TEST(Propagator, GaussMarkovBiasFarShorterThanTheStepIsStableAndExact) {
+    expect_gauss_markov_closed_form(1e-3, 0.01, 2000, 1e-9);  // dt / T = 10: RK4 alone diverges here
+    expect_gauss_markov_closed_form(1e-6, 1.0, 400, 1e-9);    // dt / T = 1e6
+}
+
+TEST(Propagator, GaussMarkovBiasNearTheStepHasItsClosedForm) {
+    expect_gauss_markov_closed_form(0.01, 0.01, 4000, 1e-9);  // dt / T = 1: exact step
+    expect_gauss_markov_closed_form(0.02, 0.01, 4000, 1e-9);  // 0.5: exact step
+    expect_gauss_markov_closed_form(0.05, 0.01, 4000, 1e-6);  // 0.2: RK4 (error ~ (dt / T)^4 / 120 per unit time)
+}
+
+TEST(Propagator, GaussMarkovBiasLongerThanTheStepHasItsClosedForm) {
+    expect_gauss_markov_closed_form(120.0, 0.1, 6000, 1e-6);
+}
+
+TEST(Propagator, StiffGaussMarkovOnATurnMatchesFineRK4Steps) {
+    // Independent computation: the same propagator with 100 RK4 sub-steps per step (dt / T = 0.1 and
+    // 0.05 there, so no exact Gauss-Markov step), the sample held over each coarse step in both.
+    const CoordinatedTurnTrajectory<double> turn(200, 0.3, 0.2);
+    SensorErrorsd s;
+    s.accel_bias << 2e-3, -1e-3, 5e-4;
+    s.gyro_bias << 1e-5, -2e-5, 3e-5;
+    s.accel_vrw.setConstant(0.02);
+    s.gyro_arw.setConstant(1e-4);
+    GaussMarkovBiasesd gm;
+    gm.accel_sigma << 1e-2, 2e-2, 5e-3;
+    gm.accel_tau << 1e-3, 2e-3, 1e-3;
+    gm.gyro_sigma << 1e-3, 1e-3, 2e-3;
+    gm.gyro_tau << 2e-3, 1e-3, 1e-3;
+    ErrorPropagatord coarse(s, ModelOptions<double>{}, gm), fine(s, ModelOptions<double>{}, gm);
+    const double dt = 0.01;
+    for (int k = 0; k < 300; ++k) {
+        const auto smp = turn.sample((k + 0.5) * dt);
+        coarse.step(dt, smp, turn.gravity_g());
+        for (int j = 0; j < 100; ++j) fine.step(dt / 100, smp, turn.gravity_g());
+    }
+    ASSERT_TRUE(coarse.augmented_covariance().allFinite());
+    const Vector9d a = coarse.sigma(), b = fine.sigma();
+    for (int c = 0; c < 9; ++c) EXPECT_NEAR(a(c) / b(c), 1.0, 1e-6) << "state " << c;
+    const Vector9d ma = coarse.state(), mb = fine.state();
+    for (int c = 0; c < 9; ++c) EXPECT_NEAR(ma(c), mb(c), 1e-7 * mb.cwiseAbs().maxCoeff()) << "state " << c;
+    const auto& Pa = coarse.augmented_covariance();
+    const auto& Pb = fine.augmented_covariance();
+    EXPECT_LT((Pa - Pb).norm(), 1e-6 * Pb.norm());
+}
+
 TEST(Propagator, AllanMappingOfAGaussMarkovProcess) {
     // The Allan variance of a first-order Gauss-Markov process (sigma, T):
     // AVAR(tau) = sigma^2 T^2 / tau^2 (2 tau / T - 3 + 4 exp(-tau / T) - exp(-2 tau / T)).
