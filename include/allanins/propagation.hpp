@@ -35,6 +35,7 @@
 #include "allanins/error_dynamics.hpp"
 #include "allanins/errors.hpp"
 #include "allanins/navigation.hpp"
+#include "allanins/propagator.hpp"
 #include "allanins/sensor_errors.hpp"
 #include "allanins/trajectory.hpp"
 
@@ -53,6 +54,10 @@ struct PropagationOptions {
     Scalar dt = Scalar(0.01);      ///< step, s (> 0).
     std::size_t output_stride = 1; ///< store every output_stride-th step (the last step is always stored).
     ModelOptions<Scalar> model;    ///< the error model (article by default) and its options.
+    /// First-order Gauss-Markov biases (SI, body axes; none by default). Covariance mode only: the
+    /// states are augmented by them as in ErrorPropagator (stationary start, P0 = sigma^2); envelope
+    /// mode refuses them (a zero-mean process has no signed response to add to the envelope).
+    GaussMarkovBiases<Scalar> gauss_markov;
 
     /// @brief Number of steps, t_end / dt.
     /// @throws allanins::invalid_argument for a non-positive or non-finite t_end or dt, a t_end that is
@@ -136,6 +141,7 @@ void ins_check_inputs(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>
     sensor.validate();
     opt.steps();
     opt.model.validate();
+    opt.gauss_markov.validate();
     const Scalar t0 = traj.t_begin();
     ALLANINS_CHECK(std::isfinite(t0), "propagate: trajectory start time must be finite, got ", t0);
     const Scalar slack = Scalar(1e-9) * std::max(Scalar(1), std::abs(opt.t_end));
@@ -441,9 +447,58 @@ void generic_covariance_record(const Model& model, const SensorErrors<Scalar>& s
     p.P_end = P_end;
 }
 
+/// Adds the covariance of the Gauss-Markov biases of opt (independent of every other source) to a
+/// covariance run p. Time-invariant dynamics: exact over each output interval (Van Loan, any dt / T).
+/// Otherwise: the step-wise propagator (exact Gauss-Markov steps when dt > T / 4, RK4 elsewhere) with
+/// the sample at mid-step held over each step, so the result is the ErrorPropagator's.
+template <typename Scalar>
+void ins_add_gauss_markov(const Trajectory<Scalar>& traj, const PropagationOptions<Scalar>& opt,
+                          Propagation<Scalar>& p) {
+    const GaussMarkovBiases<Scalar>& gm = opt.gauss_markov;
+    if (gm.none()) return;
+    const std::size_t n = opt.steps(), stride = opt.output_stride;
+    StateHistory<Scalar> var = p.x.cwiseAbs2();
+    Matrix9<Scalar> P_end = p.P_end;
+    Eigen::Index row = 0;
+    ins_stride wants{stride, n};
+    auto obs = [&](std::size_t k, Scalar, const auto& P) {
+        if (!wants(k)) return;
+        var.row(row) += P.diagonal().template head<9>().transpose();
+        if (k == n) P_end += P.template topLeftCorner<9, 9>();
+        ++row;
+    };
+    const bool local = opt.model.model == ErrorModel::local_level;
+    if (traj.inputs_constant()) {
+        if (local)
+            generic_gauss_markov_constant(local_level_model<Scalar>(ins_navigation(traj), opt.model), gm, opt.dt, n,
+                                          stride, obs);
+        else
+            generic_gauss_markov_constant(article_model<Scalar>(traj), gm, opt.dt, n, stride, obs);
+    } else {
+        ErrorPropagator<Scalar> prop(SensorErrors<Scalar>{}, opt.model, gm);
+        const NavigationTrajectory<Scalar>* nav = local ? &ins_navigation(traj) : nullptr;
+        const Scalar t0 = traj.t_begin();
+        obs(std::size_t(0), Scalar(0), prop.augmented_covariance());
+        for (std::size_t k = 0; k < n; ++k) {
+            const Scalar tm = t0 + (static_cast<Scalar>(k) + Scalar(0.5)) * opt.dt;
+            if (local)
+                prop.step(opt.dt, nav->nav_sample(tm));
+            else
+                prop.step(opt.dt, traj.sample(tm), traj.gravity_g());
+            obs(k + 1, prop.time(), prop.augmented_covariance());
+        }
+    }
+    ALLANINS_ASSERT(row == p.t.size());
+    p.x = var.cwiseMax(Scalar(0)).cwiseSqrt();
+    p.P_end = P_end;
+}
+
 template <typename Scalar>
 void ins_envelope_any(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& sensor,
                       const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p) {
+    ALLANINS_CHECK(opt.gauss_markov.none(),
+                   "propagate: Gauss-Markov biases (PropagationOptions::gauss_markov) are modelled in covariance mode "
+                   "only; the envelope has no signed response for a zero-mean process. Use PropagationMode::covariance");
     if (opt.model.model == ErrorModel::local_level)
         generic_envelope_record(local_level_model<Scalar>(ins_navigation(traj), opt.model), sensor, opt, p);
     else
@@ -458,6 +513,7 @@ void ins_covariance_any(const Trajectory<Scalar>& traj, const SensorErrors<Scala
         generic_covariance_record(local_level_model<Scalar>(ins_navigation(traj), opt.model), sensor, opt, p);
     else
         ins_covariance_record(traj, sensor, opt, p);
+    ins_add_gauss_markov(traj, opt, p);
     p.model = opt.model.model;
 }
 
@@ -491,8 +547,9 @@ void propagate_envelope_into(Propagation<Scalar>& out, const Trajectory<Scalar>&
 
 /// @brief Covariance propagation (MODEL.md section 5): the 1-sigma of each state when VRW, ARW and the
 /// rate random walks are white / integrated white noise, the systematic sources random constants of
-/// 1-sigma equal to their values (independent per sensor axis), and quantization a white output error
-/// of 1-sigma Q.
+/// 1-sigma equal to their values (independent per sensor axis), quantization a white output error
+/// of 1-sigma Q, and opt.gauss_markov first-order Gauss-Markov biases (augmented states, stationary
+/// start; exact for any dt / T).
 /// @return 1-sigma histories in x, the full covariance at t_end in P_end.
 /// @throws allanins::invalid_argument as propagate_envelope.
 template <typename Scalar>

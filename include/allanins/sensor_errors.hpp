@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -293,6 +294,53 @@ SensorErrors<Scalar> paper_sensor_errors() {
 using SensorErrorsd = SensorErrors<double>;
 using SensorErrorsf = SensorErrors<float>;
 /// @}
+
+/// @brief First-order Gauss-Markov biases (per sensor axis): stationary 1-sigma and correlation time.
+///
+/// From an Allan deviation: a first-order Gauss-Markov process of 1-sigma sigma and correlation time T
+/// has an Allan-deviation peak of 0.6174 sigma at tau = 1.89 T (the maximum of its Allan variance,
+/// quoted as 0.437 sqrt(q T) = 0.618 sigma by El-Sheimy, Hou and Niu, "Analysis and modeling of
+/// inertial sensors using Allan variance", IEEE Trans. Instrum. Meas. 57(1), 2008). When only the bias instability B of the flicker floor (0.664 B, MODEL.md section 2) and
+/// the tau of that floor are known, matching the floor gives sigma = 0.664 B / 0.6174 = 1.075 B and
+/// T = tau_min / 1.89 (gauss_markov_from_allan).
+template <typename Scalar>
+struct GaussMarkovBiases {
+    using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+    Vector3 accel_sigma = Vector3::Zero();  ///< m/s^2 (>= 0)
+    Vector3 accel_tau = Vector3::Ones();    ///< correlation time, s (> 0)
+    Vector3 gyro_sigma = Vector3::Zero();   ///< rad/s (>= 0)
+    Vector3 gyro_tau = Vector3::Ones();     ///< correlation time, s (> 0)
+
+    /// @brief True when every sigma is zero (no Gauss-Markov bias).
+    bool none() const { return accel_sigma.isZero(Scalar(0)) && gyro_sigma.isZero(Scalar(0)); }
+
+    /// @throws allanins::invalid_argument for negative sigmas or non-positive correlation times.
+    void validate() const {
+        ALLANINS_CHECK(accel_sigma.allFinite() && (accel_sigma.array() >= Scalar(0)).all(),
+                       "GaussMarkovBiases: accel_sigma must be finite and >= 0");
+        ALLANINS_CHECK(gyro_sigma.allFinite() && (gyro_sigma.array() >= Scalar(0)).all(),
+                       "GaussMarkovBiases: gyro_sigma must be finite and >= 0");
+        ALLANINS_CHECK(accel_tau.allFinite() && (accel_tau.array() > Scalar(0)).all(),
+                       "GaussMarkovBiases: accel_tau must be finite and > 0 s");
+        ALLANINS_CHECK(gyro_tau.allFinite() && (gyro_tau.array() > Scalar(0)).all(),
+                       "GaussMarkovBiases: gyro_tau must be finite and > 0 s");
+    }
+};
+
+/// @brief (sigma, T) of the first-order Gauss-Markov process whose Allan-deviation peak matches a
+/// flicker floor 0.664 B at tau_min: sigma = 0.664 B / 0.6174, T = tau_min / 1.89 (see GaussMarkovBiases).
+/// @throws allanins::invalid_argument for B < 0 or tau_min <= 0.
+template <typename Scalar>
+std::pair<Scalar, Scalar> gauss_markov_from_allan(Scalar B, Scalar tau_min) {
+    ALLANINS_CHECK(std::isfinite(B) && B >= Scalar(0), "gauss_markov_from_allan: B must be finite and >= 0, got ", B);
+    ALLANINS_CHECK(std::isfinite(tau_min) && tau_min > Scalar(0),
+                   "gauss_markov_from_allan: tau_min must be finite and > 0 s, got ", tau_min);
+    const Scalar floor = Scalar(2 * std::log(2.0) / 3.14159265358979323846);  // 0.664^2
+    return {std::sqrt(floor) * B / Scalar(0.6174), tau_min / Scalar(1.89)};
+}
+
+using GaussMarkovBiasesd = GaussMarkovBiases<double>;
+using GaussMarkovBiasesf = GaussMarkovBiases<float>;
 
 #if !defined(ALLANINS_HEADER_ONLY)
 // compiled once, in liballanins (src/error_model_double.cpp, src/error_model_float.cpp)

@@ -162,6 +162,117 @@ TEST(Propagator, StiffGaussMarkovOnATurnMatchesFineRK4Steps) {
     EXPECT_LT((Pa - Pb).norm(), 1e-6 * Pb.norm());
 }
 
+GaussMarkovBiasesd mixed_gauss_markov() {
+    GaussMarkovBiasesd gm;  // short (T << dt), near (T ~ dt) and long correlation times
+    gm.accel_sigma << 1e-2, 2e-3, 5e-3;
+    gm.accel_tau << 1e-3, 0.1, 300;
+    gm.gyro_sigma << 1e-5, 2e-6, 5e-6;
+    gm.gyro_tau << 200, 1e-3, 0.2;
+    return gm;
+}
+
+void expect_batch_equals_stepwise(const Propagationd& batch, const ErrorPropagatord& p, double tol) {
+    const Vector9d a = batch.x.row(batch.x.rows() - 1).transpose(), b = p.sigma();
+    for (int c = 0; c < 9; ++c) EXPECT_NEAR(a(c) / b(c), 1.0, tol) << "state " << c;
+    const Matrix9d Pb = p.covariance();
+    EXPECT_LT((batch.P_end - Pb).norm(), tol * Pb.norm());
+}
+
+TEST(Propagator, BatchCovarianceWithGaussMarkovEqualsTheStepwiseArticleAtRest) {
+    const LevelFlightTrajectory<double> lf(0, 0);
+    ASSERT_TRUE(lf.inputs_constant());
+    SensorErrorsd s;
+    s.accel_vrw.setConstant(1e-3);
+    s.gyro_arw.setConstant(1e-5);
+    s.gyro_bias << 1e-6, 2e-6, -1e-6;
+    PropagationOptionsd opt;
+    opt.t_end = 600;
+    opt.dt = 0.1;
+    opt.output_stride = 7;
+    opt.gauss_markov = mixed_gauss_markov();
+    const auto batch = propagate(lf, s, opt, PropagationMode::covariance);
+    ErrorPropagatord p(s, opt.model, opt.gauss_markov);
+    for (int k = 0; k < 6000; ++k) p.step(0.1, lf.sample(0), lf.gravity_g());
+    expect_batch_equals_stepwise(batch, p, 1e-6);
+    EXPECT_NEAR(batch.t(batch.t.size() - 1), 600.0, 1e-9);
+}
+
+TEST(Propagator, BatchCovarianceWithGaussMarkovEqualsTheStepwiseLocalLevel) {
+    const auto st = NavigationTrajectoryd::stationary(3600, 55, 37, 100, 1);
+    SensorErrorsd s;
+    s.accel_vrw.setConstant(1e-3);
+    s.gyro_arw.setConstant(1e-5);
+    PropagationOptionsd opt;
+    opt.t_end = 3600;
+    opt.dt = 1;
+    opt.output_stride = 10;
+    opt.model.model = ErrorModel::local_level;
+    opt.model.vertical = VerticalChannel::baro;
+    opt.gauss_markov = mixed_gauss_markov();
+    const auto batch = propagate(st, s, opt, PropagationMode::covariance);
+    ErrorPropagatord p(s, opt.model, opt.gauss_markov);
+    for (int k = 0; k < 3600; ++k) p.step(1.0, st.nav_sample(k + 0.5));
+    expect_batch_equals_stepwise(batch, p, 1e-5);
+    // eastbound (time-varying: the step-wise propagator inside, against the one driven here)
+    const auto tr = NavigationTrajectoryd::rhumb_line(1800, 55, 37, 10000, 250, 90, 1);
+    opt.t_end = 1800;
+    const auto b2 = propagate(tr, s, opt, PropagationMode::covariance);
+    ErrorPropagatord p2(s, opt.model, opt.gauss_markov);
+    for (int k = 0; k < 1800; ++k) p2.step(1.0, tr.nav_sample(k + 0.5));
+    expect_batch_equals_stepwise(b2, p2, 1e-3);
+}
+
+TEST(Propagator, BatchCovarianceWithGaussMarkovOnATurnEqualsTheStepwise) {
+    const CoordinatedTurnTrajectory<double> turn(200, 0.04, 0.2);
+    ASSERT_FALSE(turn.inputs_constant());
+    PropagationOptionsd opt;
+    opt.t_end = 120;
+    opt.dt = 0.01;
+    opt.gauss_markov = mixed_gauss_markov();
+    const auto batch = propagate(turn, SensorErrorsd{}, opt, PropagationMode::covariance);
+    ErrorPropagatord p(SensorErrorsd{}, opt.model, opt.gauss_markov);
+    for (int k = 0; k < 12000; ++k) p.step(0.01, turn.sample((k + 0.5) * 0.01), turn.gravity_g());
+    expect_batch_equals_stepwise(batch, p, 1e-9);
+}
+
+TEST(Propagator, BatchCovarianceWithGaussMarkovHasItsClosedForm) {
+    // Level, non-rotating article model: dV_x = -int (b + n), b Gauss-Markov (sigma, T), n white of PSD
+    // q^2: Var dV_x = q^2 t + 2 sigma^2 T^2 (t / T - 1 + exp(-t / T)).
+    const LevelFlightTrajectory<double> lf(100, 0);
+    for (const double T : {1e-3, 0.01, 50.0}) {
+        SensorErrorsd s;
+        s.accel_vrw << 2e-3, 0, 0;
+        PropagationOptionsd opt;
+        opt.t_end = 200;
+        opt.dt = 0.01;
+        opt.output_stride = 1000;
+        opt.gauss_markov.accel_sigma << 3e-3, 0, 0;
+        opt.gauss_markov.accel_tau << T, 1, 1;
+        const auto r = propagate(lf, s, opt, PropagationMode::covariance);
+        ASSERT_EQ(r.t.size(), 21);
+        for (Eigen::Index i = 1; i < r.t.size(); ++i) {
+            const double t = r.t(i);
+            const double want = 4e-6 * t + 2 * 9e-6 * T * T * (t / T - 1 + std::exp(-t / T));
+            EXPECT_NEAR(r.x(i, 0) * r.x(i, 0) / want, 1.0, 1e-9) << "T = " << T << " t = " << t;
+        }
+        EXPECT_NEAR(r.P_end(0, 0) / (r.x(20, 0) * r.x(20, 0)), 1.0, 1e-12);
+    }
+}
+
+TEST(Propagator, GaussMarkovInTheEnvelopeOrInvalidIsRefused) {
+    const LevelFlightTrajectory<double> lf(100, 0);
+    PropagationOptionsd opt;
+    opt.t_end = 10;
+    opt.gauss_markov.accel_sigma << 1e-3, 0, 0;
+    EXPECT_THROW(propagate(lf, SensorErrorsd{}, opt, PropagationMode::envelope), invalid_argument);
+    EXPECT_THROW(propagate_envelope(lf, SensorErrorsd{}, opt), invalid_argument);
+    opt.gauss_markov.accel_tau(1) = 0;
+    EXPECT_THROW(propagate(lf, SensorErrorsd{}, opt, PropagationMode::covariance), invalid_argument);
+    opt.gauss_markov.accel_tau(1) = 1;
+    opt.gauss_markov.gyro_sigma(2) = -1e-6;
+    EXPECT_THROW(propagate(lf, SensorErrorsd{}, opt, PropagationMode::covariance), invalid_argument);
+}
+
 TEST(Propagator, AllanMappingOfAGaussMarkovProcess) {
     // The Allan variance of a first-order Gauss-Markov process (sigma, T):
     // AVAR(tau) = sigma^2 T^2 / tau^2 (2 tau / T - 3 + 4 exp(-tau / T) - exp(-2 tau / T)).

@@ -19,6 +19,7 @@
 #include "allanins/detail/sqrt_time.hpp"
 #include "allanins/error_dynamics.hpp"
 #include "allanins/rk4.hpp"
+#include "allanins/sensor_errors.hpp"
 #include "allanins/trajectory.hpp"
 
 namespace allanins::detail {
@@ -138,6 +139,53 @@ void ins_van_loan(const MX& A, const MX& Q, typename MX::Scalar h, MX& Phi, MX& 
     const auto E = ins_expm(H);
     Phi = E.bottomRightCorner(n, n).transpose();
     Qd = Phi * E.topRightCorner(n, n);
+}
+
+/// ins_van_loan for stiff A (e.g. a Gauss-Markov rate 1 / T >> 1 / h, where exp(-A h) in the Van Loan
+/// block overflows): the Van Loan pair over h / 2^s with ||A h / 2^s||_inf <= 1/2, then s doublings
+/// Qd(2 h) = Qd(h) + Phi(h) Qd(h) Phi(h)^T, Phi(2 h) = Phi(h)^2.
+template <typename MX>
+void ins_van_loan_stiff(const MX& A, const MX& Q, typename MX::Scalar h, MX& Phi, MX& Qd) {
+    const double norm = double(A.cwiseAbs().rowwise().sum().maxCoeff()) * double(h);
+    const int s = norm > 0.5 ? static_cast<int>(std::ceil(std::log2(norm / 0.5))) : 0;
+    ins_van_loan(A, Q, h / typename MX::Scalar(std::ldexp(1.0, s)), Phi, Qd);
+    for (int i = 0; i < s; ++i) {
+        Qd = (Qd + Phi * Qd * Phi.transpose()).eval();
+        Phi = (Phi * Phi).eval();
+    }
+}
+
+/// The covariance of the first-order Gauss-Markov biases gm (b' = -b / T + w, from their stationary
+/// 1-sigma) on time-invariant dynamics, exactly: the states augmented by the six Gauss-Markov states,
+/// P0 = diag(0, sigma^2), advanced by ins_van_loan_stiff over each output interval (any dt / T).
+/// observer(k, t_k, P_k) at k = 0, stride, ..., n with P_k the N x N block of the error states.
+template <typename Scalar, typename Model, typename Observer>
+void generic_gauss_markov_constant(const Model& model, const GaussMarkovBiases<Scalar>& gm, Scalar dt,
+                                   std::size_t n_steps, std::size_t stride, Observer&& observer) {
+    constexpr int N = Model::N;
+    const auto ss = model.at(Scalar(0));
+    using MD = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+    MD A = MD::Zero(N + 6, N + 6), Q = MD::Zero(N + 6, N + 6), P = MD::Zero(N + 6, N + 6);
+    A.topLeftCorner(N, N) = ss.F.template cast<double>();
+    A.block(0, N, N, 6) = ss.G.template cast<double>();
+    Eigen::Matrix<double, 6, 1> tau, sigma;
+    tau << gm.accel_tau.template cast<double>(), gm.gyro_tau.template cast<double>();
+    sigma << gm.accel_sigma.template cast<double>(), gm.gyro_sigma.template cast<double>();
+    for (int i = 0; i < 6; ++i) {
+        A(N + i, N + i) = -1.0 / tau(i);
+        Q(N + i, N + i) = 2.0 * sigma(i) * sigma(i) / tau(i);
+        P(N + i, N + i) = sigma(i) * sigma(i);
+    }
+    MD Phi_s, Qd_s, Phi_r, Qd_r;
+    ins_van_loan_stiff(A, Q, double(dt) * double(stride), Phi_s, Qd_s);
+    const std::size_t rest = n_steps % stride;
+    if (rest) ins_van_loan_stiff(A, Q, double(dt) * double(rest), Phi_r, Qd_r);
+    observer(std::size_t(0), Scalar(0), P.topLeftCorner(N, N).template cast<Scalar>().eval());
+    ins_strided_jumps(n_steps, stride, [&](std::size_t, std::size_t k1) {
+        const bool full = (k1 % stride) == 0;
+        P = ((full ? Phi_s : Phi_r) * P * (full ? Phi_s : Phi_r).transpose() + (full ? Qd_s : Qd_r)).eval();
+        observer(k1, static_cast<Scalar>(k1) * dt, P.topLeftCorner(N, N).template cast<Scalar>().eval());
+    });
 }
 
 /// Jumps of `stride` steps (and a last, shorter one to n) for time-invariant dynamics: calls
