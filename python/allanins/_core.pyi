@@ -573,9 +573,9 @@ def power_law_noise(n: typing.SupportsInt | typing.SupportsIndex, alpha: typing.
     
     Low-level entry point; use allanins.power_law_noise().
     """
-def propagate(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, stride: typing.SupportsInt | typing.SupportsIndex = 1, model: ModelOptions = ...) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 9]"]]:
+def propagate(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, stride: typing.SupportsInt | typing.SupportsIndex = 1, model: ModelOptions = ..., accel_gm_sigma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., accel_gm_tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., gyro_gm_sigma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., gyro_gm_tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ...) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 9]"]]:
     """
-    -> (t (n,), x (n, 9), P_end (9, 9)). Low level: use allanins.propagate().
+    -> (t (n,), x (n, 9), P_end (9, 9)); Gauss-Markov biases (SI) in covariance mode only. Low level: use allanins.propagate().
     """
 def propagate_increments(trajectory: Trajectory, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, dtheta_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], dv_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], model: ModelOptions = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]:
     """

@@ -574,6 +574,7 @@ class Propagation(_NineStates):
         self.t = np.asarray(t)
         self.x = np.asarray(x)
         self.P_end = np.asarray(P_end)
+        self.gauss_markov: Optional[Dict[str, np.ndarray]] = None  # set by propagate() when it had any
 
     def at(self, times: Union[float, Sequence[float]]) -> StateTable:
         """The states at ``times`` (s), linearly interpolated between stored times (exact on the grid).
@@ -600,6 +601,9 @@ class Propagation(_NineStates):
         -------
         ErrorBudget
         """
+        if self.gauss_markov is not None:
+            raise ValueError("budget: this propagation has Gauss-Markov biases, which the error budget does not "
+                             "model; propagate without gauss_markov for the budget of the sensor errors")
         ts = np.array([self.t_end]) if times is None else _times_array(times)
         names, contrib, ssum, rss, total = _core.error_budget(self.trajectory, self.sensor, self.t_end, self.dt,
                                                               self.mode, ts, model=self.model)
@@ -618,7 +622,8 @@ class Propagation(_NineStates):
 
 def propagate(trajectory, sensor, t_end: float = 600.0, dt: float = 0.01, mode: str = "envelope",
               stride: int = 1, model: Union[str, "_core.ModelOptions"] = "article", vertical: str = "free",
-              earth_rate: bool = True, baro_gains: Optional[Sequence[float]] = None) -> Propagation:
+              earth_rate: bool = True, baro_gains: Optional[Sequence[float]] = None,
+              gauss_markov: Optional[Dict[str, Sequence[float]]] = None) -> Propagation:
     """Propagate the nine error states along a trajectory.
 
     Parameters
@@ -640,6 +645,11 @@ def propagate(trajectory, sensor, t_end: float = 600.0, dt: float = 0.01, mode: 
         whose body axes (forward, right, down) are then the sensor axes.
     vertical, earth_rate, baro_gains
         Local-level options (see :func:`model_options`).
+    gauss_markov : dict, optional
+        First-order Gauss-Markov biases, covariance mode only (the envelope refuses them: a zero-mean
+        process has no signed response): any of ``accel_sigma`` (m/s^2), ``accel_tau`` (s),
+        ``gyro_sigma`` (rad/s), ``gyro_tau`` (s), each a number or 3 values, as in :func:`propagator`.
+        The states are augmented by them from their stationary distribution.
 
     Returns
     -------
@@ -660,8 +670,15 @@ def propagate(trajectory, sensor, t_end: float = 600.0, dt: float = 0.01, mode: 
     if isinstance(stride, bool) or not isinstance(stride, numbers.Integral) or stride < 1:
         raise ValueError(f"stride must be an integer >= 1, got {stride!r}")
     opts = _resolve_model(trajectory, model, vertical, earth_rate, baro_gains)
-    t, x, P = _core.propagate(trajectory, sensor, t_end, dt, mode, int(stride), model=opts)
-    return Propagation(trajectory, sensor, t_end, dt, mode, t, x, P, opts)
+    gm = _gauss_markov_arrays(gauss_markov)
+    if mode == "envelope" and (np.any(gm["accel_gm_sigma"] != 0) or np.any(gm["gyro_gm_sigma"] != 0)):
+        raise ValueError("gauss_markov: Gauss-Markov biases are modelled in covariance mode only (the envelope has "
+                         "no signed response for a zero-mean process); use mode='covariance'")
+    t, x, P = _core.propagate(trajectory, sensor, t_end, dt, mode, int(stride), model=opts, **gm)
+    out = Propagation(trajectory, sensor, t_end, dt, mode, t, x, P, opts)
+    if np.any(gm["accel_gm_sigma"] != 0) or np.any(gm["gyro_gm_sigma"] != 0):
+        out.gauss_markov = gm
+    return out
 
 
 class ErrorBudget:
@@ -892,8 +909,15 @@ def propagator(sensor, model: Union[str, "_core.ModelOptions"] = "article", vert
     """
     _check_sensor(sensor)
     opts = model if isinstance(model, _core.ModelOptions) else model_options(model, vertical, earth_rate, baro_gains)
+    return _core.ErrorPropagator(sensor, opts, **_gauss_markov_arrays(gauss_markov))
+
+
+def _gauss_markov_arrays(gauss_markov) -> Dict[str, np.ndarray]:
+    """The ``gauss_markov`` dict of :func:`propagate` / :func:`propagator` as the core's keyword arrays."""
     gm = {"accel_gm_sigma": np.zeros(3), "accel_gm_tau": np.ones(3), "gyro_gm_sigma": np.zeros(3),
           "gyro_gm_tau": np.ones(3)}
+    if gauss_markov is not None and not isinstance(gauss_markov, dict):
+        raise TypeError(f"gauss_markov must be a dict, got {type(gauss_markov).__name__}")
     for key, value in (gauss_markov or {}).items():
         if key not in ("accel_sigma", "accel_tau", "gyro_sigma", "gyro_tau"):
             raise ValueError(f"gauss_markov: unknown key {key!r}; known: accel_sigma, accel_tau, gyro_sigma, gyro_tau")
@@ -903,4 +927,4 @@ def propagator(sensor, model: Union[str, "_core.ModelOptions"] = "article", vert
         if key.endswith("sigma") and np.any(a < 0):
             raise ValueError(f"gauss_markov[{key!r}] must be >= 0, got {value!r}")
         gm[key.replace("_", "_gm_", 1)] = a
-    return _core.ErrorPropagator(sensor, opts, **gm)
+    return gm

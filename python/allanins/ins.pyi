@@ -98,6 +98,7 @@ class Propagation:
     x: np.ndarray
     P_end: np.ndarray
     model: _core.ModelOptions
+    gauss_markov: Optional[Dict[str, np.ndarray]]
     @property
     def frame(self) -> tuple: ...
     @property
@@ -111,7 +112,8 @@ class Propagation:
 
 def propagate(trajectory: _core.Trajectory, sensor: _core.SensorErrors, t_end: float = ..., dt: float = ...,
               mode: str = ..., stride: int = ..., model: _Model = ..., vertical: str = ...,
-              earth_rate: bool = ..., baro_gains: Optional[Sequence[float]] = ...) -> Propagation: ...
+              earth_rate: bool = ..., baro_gains: Optional[Sequence[float]] = ...,
+              gauss_markov: Optional[Dict[str, Union[float, Sequence[float]]]] = ...) -> Propagation: ...
 
 class Allowance:
     mode: str

@@ -42,6 +42,23 @@ PropagationOptionsd options(double t_end, double dt, std::size_t stride, const M
     return o;
 }
 
+GaussMarkovBiasesd make_gauss_markov(const Vec3& accel_gm_sigma, const Vec3& accel_gm_tau, const Vec3& gyro_gm_sigma,
+                                     const Vec3& gyro_gm_tau) {
+    // the Gauss-Markov sigmas are squared like the sensor errors: the same magnitude limit
+    for (const auto& [v, name] : {std::pair<const Vec3&, const char*>{accel_gm_sigma, "accel_gm_sigma"},
+                                  std::pair<const Vec3&, const char*>{gyro_gm_sigma, "gyro_gm_sigma"}})
+        ALLANINS_CHECK(!v.allFinite() || v.cwiseAbs().maxCoeff() <= sensor_error_limit<double>(), name, " = ",
+                       v.cwiseAbs().maxCoeff(), " (SI) is beyond any sensor: at most ", sensor_error_limit<double>(),
+                       " in magnitude");
+    GaussMarkovBiasesd gm;
+    gm.accel_sigma = accel_gm_sigma;
+    gm.accel_tau = accel_gm_tau;
+    gm.gyro_sigma = gyro_gm_sigma;
+    gm.gyro_tau = gyro_gm_tau;
+    gm.validate();
+    return gm;
+}
+
 ModelOptions<double> make_model(const std::string& model, const std::string& vertical, bool earth_rate, double k1,
                                 double k2, double k3) {
     ModelOptions<double> o;
@@ -229,18 +246,7 @@ void bind_error_model(py::module_& m) {
         "allanins.propagator().")
         .def(py::init([](const SensorErrorsd& s, const ModelOptions<double>& o, const Vec3& accel_gm_sigma,
                          const Vec3& accel_gm_tau, const Vec3& gyro_gm_sigma, const Vec3& gyro_gm_tau) {
-                 // the Gauss-Markov sigmas are squared like the sensor errors: the same magnitude limit
-                 for (const auto& [v, name] : {std::pair<const Vec3&, const char*>{accel_gm_sigma, "accel_gm_sigma"},
-                                               std::pair<const Vec3&, const char*>{gyro_gm_sigma, "gyro_gm_sigma"}})
-                     ALLANINS_CHECK(!v.allFinite() || v.cwiseAbs().maxCoeff() <= sensor_error_limit<double>(), name, " = ",
-                                    v.cwiseAbs().maxCoeff(), " (SI) is beyond any sensor: at most ",
-                                    sensor_error_limit<double>(), " in magnitude");
-                 GaussMarkovBiasesd gm;
-                 gm.accel_sigma = accel_gm_sigma;
-                 gm.accel_tau = accel_gm_tau;
-                 gm.gyro_sigma = gyro_gm_sigma;
-                 gm.gyro_tau = gyro_gm_tau;
-                 return ErrorPropagatord(s, o, gm);
+                 return ErrorPropagatord(s, o, make_gauss_markov(accel_gm_sigma, accel_gm_tau, gyro_gm_sigma, gyro_gm_tau));
              }),
              py::arg("sensor"), py::arg("model") = ModelOptions<double>{}, py::arg("accel_gm_sigma") = Vec3::Zero().eval(),
              py::arg("accel_gm_tau") = Vec3::Ones().eval(), py::arg("gyro_gm_sigma") = Vec3::Zero().eval(),
@@ -357,18 +363,24 @@ void bind_error_model(py::module_& m) {
     m.def(
         "propagate",
         [](const Trajectoryd& traj, const SensorErrorsd& s, double t_end, double dt, const std::string& mode,
-           std::size_t stride, const ModelOptions<double>& model) {
+           std::size_t stride, const ModelOptions<double>& model, const Vec3& accel_gm_sigma, const Vec3& accel_gm_tau,
+           const Vec3& gyro_gm_sigma, const Vec3& gyro_gm_tau) {
             Propagationd p;
             const PropagationMode md = parse_mode(mode);
+            PropagationOptionsd o = options(t_end, dt, stride, model);
+            o.gauss_markov = make_gauss_markov(accel_gm_sigma, accel_gm_tau, gyro_gm_sigma, gyro_gm_tau);
             {
                 py::gil_scoped_release release;
-                p = propagate(traj, s, options(t_end, dt, stride, model), md);
+                p = propagate(traj, s, o, md);
             }
             return py::make_tuple(p.t, p.x, p.P_end);
         },
         py::arg("trajectory"), py::arg("sensor"), py::arg("t_end"), py::arg("dt"), py::arg("mode"), py::arg("stride") = 1,
-        py::arg("model") = ModelOptions<double>{},
-        "-> (t (n,), x (n, 9), P_end (9, 9)). Low level: use allanins.propagate().");
+        py::arg("model") = ModelOptions<double>{}, py::arg("accel_gm_sigma") = Vec3::Zero().eval(),
+        py::arg("accel_gm_tau") = Vec3::Ones().eval(), py::arg("gyro_gm_sigma") = Vec3::Zero().eval(),
+        py::arg("gyro_gm_tau") = Vec3::Ones().eval(),
+        "-> (t (n,), x (n, 9), P_end (9, 9)); Gauss-Markov biases (SI) in covariance mode only. Low level: use "
+        "allanins.propagate().");
 
     m.def(
         "error_budget",
