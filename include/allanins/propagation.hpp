@@ -447,6 +447,22 @@ void generic_covariance_record(const Model& model, const SensorErrors<Scalar>& s
     p.P_end = P_end;
 }
 
+/// Refuses a result that stopped being finite (the inputs were checked, so this is an overflow of the
+/// model itself, e.g. the free vertical channel, which grows like exp(t sqrt(2 g / R)), over a very
+/// long span), naming the first stored time where it happened.
+template <typename Scalar>
+void ins_check_finite(const Propagation<Scalar>& p) {
+    if (p.x.allFinite() && p.P_end.allFinite()) return;
+    Eigen::Index row = 0;
+    while (row < p.x.rows() && p.x.row(row).allFinite()) ++row;
+    const Scalar t_bad = row < p.t.size() ? p.t(row) : p.t(p.t.size() - 1);
+    const Scalar t_ok = row > 0 ? p.t(row - 1) : Scalar(0);
+    detail::throw_invalid("propagate: the error states overflowed (stopped being finite) at t = ", t_bad,
+                          " s (finite up to ", t_ok, " s) with the ", p.model == ErrorModel::local_level ? "local_level" : "article",
+                          " model; shorten t_end or bound the growth (e.g. the local-level vertical channel baro or "
+                          "held instead of free)");
+}
+
 /// Adds the covariance of the Gauss-Markov biases of opt (independent of every other source) to a
 /// covariance run p. Time-invariant dynamics: exact over each output interval (Van Loan, any dt / T).
 /// Otherwise: the step-wise propagator (exact Gauss-Markov steps when dt > T / 4, RK4 elsewhere) with
@@ -504,6 +520,7 @@ void ins_envelope_any(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>
     else
         ins_envelope_record(traj, ins_make_terms(sensor, true), opt, p);
     p.model = opt.model.model;
+    ins_check_finite(p);
 }
 
 template <typename Scalar>
@@ -515,6 +532,7 @@ void ins_covariance_any(const Trajectory<Scalar>& traj, const SensorErrors<Scala
         ins_covariance_record(traj, sensor, opt, p);
     ins_add_gauss_markov(traj, opt, p);
     p.model = opt.model.model;
+    ins_check_finite(p);
 }
 
 }  // namespace detail

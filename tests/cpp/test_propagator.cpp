@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "allanins/error_model.hpp"
 
@@ -271,6 +272,39 @@ TEST(Propagator, GaussMarkovInTheEnvelopeOrInvalidIsRefused) {
     opt.gauss_markov.accel_tau(1) = 1;
     opt.gauss_markov.gyro_sigma(2) = -1e-6;
     EXPECT_THROW(propagate(lf, SensorErrorsd{}, opt, PropagationMode::covariance), invalid_argument);
+}
+
+TEST(Propagator, AFreeVerticalChannelThatOverflowsIsRefusedNamingTheTime) {
+    // The free vertical channel grows like exp(t sqrt(2 g / R)), sqrt(2 g / R) = 1.75e-3 / s: a vertical
+    // accelerometer bias of 1e-3 m/s^2 gives a variance ~ (b / lambda^2)^2 exp(2 lambda t), beyond the
+    // largest double (1.8e308) after about (709 - 13) / (2 lambda) = 2.0e5 s, finite before; the signed
+    // envelope (b / lambda^2) exp(lambda t) after 4.0e5 s.
+    const auto st = NavigationTrajectoryd::stationary(6e5, 45, 0, 0, 0, 100);
+    SensorErrorsd s;
+    s.accel_bias << 0, 0, 1e-3;
+    PropagationOptionsd opt;
+    opt.t_end = 1.5e5;
+    opt.dt = 100;
+    opt.model.model = ErrorModel::local_level;
+    opt.model.vertical = VerticalChannel::free;
+    const auto ok = propagate(st, s, opt, PropagationMode::covariance);
+    EXPECT_TRUE(ok.x.allFinite());
+    EXPECT_GT(ok.x(ok.x.rows() - 1, 5), 1e100);  // huge but finite
+    opt.t_end = 6e5;  // the envelope (b / lambda^2) exp(lambda t) overflows after 4.0e5 s
+    for (const auto mode : {PropagationMode::covariance, PropagationMode::envelope}) {
+        try {
+            propagate(st, s, opt, mode);
+            ADD_FAILURE() << "no error for an overflowing free vertical channel";
+        } catch (const invalid_argument& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find("overflowed"), std::string::npos) << msg;
+            const auto at = msg.find("at t = ");
+            ASSERT_NE(at, std::string::npos) << msg;
+            const double t_bad = std::stod(msg.substr(at + 7));
+            EXPECT_GT(t_bad, 1.5e5) << msg;
+            EXPECT_LE(t_bad, 6e5) << msg;
+        }
+    }
 }
 
 TEST(Propagator, AllanMappingOfAGaussMarkovProcess) {
