@@ -33,6 +33,8 @@ need=()
 "$PY" -c "import allantools" 2>/dev/null || need+=("allantools==2024.6")
 "$PY" -c "import pybind11" 2>/dev/null || need+=("pybind11>=2.12")
 "$PY" -c "import scikit_build_core" 2>/dev/null || need+=("scikit-build-core>=0.10")
+# the committed type stub must match the module (tests/python/test_stub.py); pinned, as its output format moves
+"$PY" -c "import pybind11_stubgen" 2>/dev/null || need+=("pybind11-stubgen==3.0.0")
 if [ ${#need[@]} -gt 0 ]; then
     echo "== pip install ${need[*]}"
     "$PY" -m pip install -q "${need[@]}"

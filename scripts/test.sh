@@ -6,17 +6,20 @@
 # extra it needs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+SECONDS=0
+# each section says when it starts (seconds since the start), so that a slow CI names its slow part
+section() { echo "== $* [${SECONDS} s]"; }
 JOBS=${JOBS:-$(nproc)}
 PY=${PYTHON:-python3}
 export PIP_BREAK_SYSTEM_PACKAGES=1 PIP_ROOT_USER_ACTION=ignore PIP_DISABLE_PIP_VERSION_CHECK=1
 
-echo "== C++ tests (Release, the portable default build)"
+section "C++ tests (Release, the portable default build)"
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DALLANINS_BUILD_TESTS=ON \
       -DALLANINS_BUILD_BENCH=ON -DALLANINS_NATIVE=OFF >/dev/null
 cmake --build build/release -j"$JOBS"
 ctest --test-dir build/release -j"$JOBS" --output-on-failure
 
-echo "== C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+section "C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 san="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 # -O1 without debug information keeps the sanitized build quick; the sanitizers still see every access.
 cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=None -DALLANINS_BUILD_TESTS=ON \
@@ -29,22 +32,22 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 #  the same code paths, thousands of times over)
 # (and the runs with the kernels capped at a lower instruction set, isa_*, only there too)
 
-echo "== Python package and tests"
+section "Python package and tests"
 rm -rf build/wheel
 "$PY" -m pip wheel -q --no-deps . -w build/wheel
 wheel=$(ls build/wheel/allanins-*.whl)
 "$PY" -m pip install -q --force-reinstall --no-deps "$wheel"
 "$PY" -m pytest -q
 for isa in baseline avx2; do
-    echo "== Allan tests with the kernels capped at $isa"
+    section "Allan tests with the kernels capped at $isa"
     ALLANINS_ISA=$isa "$PY" -m pytest -q tests/python/test_allan.py tests/python/test_confidence.py \
         tests/python/test_simd.py tests/python/test_properties.py
 done
 
-echo "== fuzzing (bounded)"
+section "fuzzing (bounded)"
 PYTHON="$PY" scripts/fuzz.sh
 
-echo "== clean install: the wheel in a fresh virtual environment, then allanins demo"
+section "clean install: the wheel in a fresh virtual environment, then allanins demo"
 venv="$PWD/build/venv-clean"
 rm -rf "$venv"
 "$PY" -m venv "$venv"
@@ -64,3 +67,4 @@ else
     exit 1
 fi
 rm -rf "$demo"
+section "all tests passed"
