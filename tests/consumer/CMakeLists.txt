@@ -27,7 +27,8 @@ function(consumer_test name mode dir)
                 -DEXECUTABLE=${exe}
                 -DGENERATOR=${CMAKE_GENERATOR}
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-        set_tests_properties(${test} PROPERTIES TIMEOUT 600)
+        # COST: ctest -j starts the slow builds first, beside the short unit tests, not after them
+        set_tests_properties(${test} PROPERTIES TIMEOUT 600 COST 1000)
     endforeach()
 endfunction()
 

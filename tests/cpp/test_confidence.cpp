@@ -247,3 +247,22 @@ TEST(DeviationWithConfidence, SameAsTheTwoCalls) {
                  allanins::invalid_argument);
     EXPECT_THROW(allanins::deviation_with_confidence(allanins::Statistic::oadev, y, -1.0), allanins::invalid_argument);
 }
+
+// White phase noise (alpha = 2) on the overlapping Hadamard deviation with a short record (r = M / m
+// <= d): the basic sum has M terms. At a given r the EDF is proportional to m, so a huge m must give
+// m times what a small one gives, at once (it summed 5.6e10 terms before: tests/fuzz/fuzz_core.py).
+TEST(Edf, WhitePhaseShortRecordScalesWithTheAveragingFactor) {
+    using allanins::Statistic;
+    for (const double r : {0.5, 1.25, 2.0, 3.0}) {
+        const std::int64_t m0 = 20;
+        const auto M0 = static_cast<std::int64_t>(r * m0);
+        const double per_m = allanins::edf(Statistic::ohdev, 2, m0, M0 + 3 * m0) / static_cast<double>(m0);
+        for (const std::int64_t m : {std::int64_t(1000), std::int64_t(1) << 36}) {
+            const auto M = static_cast<std::int64_t>(r * static_cast<double>(m));
+            const double v = allanins::edf(Statistic::ohdev, 2, m, M + 3 * m);
+            EXPECT_NEAR(v / static_cast<double>(m), per_m, 1e-9 * per_m) << "r = " << r << ", m = " << m;
+        }
+    }
+    // r <= 1: every one of the M terms is an independent degree of freedom
+    EXPECT_NEAR(allanins::edf(Statistic::ohdev, 2, 94506057373, 339302416416), 55784244297.0, 1.0);
+}

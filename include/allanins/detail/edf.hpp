@@ -167,9 +167,19 @@ inline double edf_greenhall(int alpha, int d, std::int64_t m, std::int64_t n_pha
         }
     } else {  // case 4: unmodified, white phase
         if (std::ceil(r) <= d) {
-            // short record: the exact basic sum (s_w = -|t| needs no limit)
+            // short record: the basic sum (s_w = -|t| needs no limit). Its J = M terms grow with m, and
+            // at a given r = M / S the result is exactly proportional to m (white phase noise has no
+            // other scale): beyond J_max it is evaluated at m' = J_max / (d + 1), the same r, and
+            // scaled by m / m'. (2^40-sized m took hours; found by tests/fuzz/fuzz_core.py.)
             const double s0 = greenhall_sz(0.0, md, 2, d);
-            inv = greenhall_basic_sum(J, M, S, md, 2, d) / (s0 * s0 * M);
+            if (J <= J_max) {
+                inv = greenhall_basic_sum(J, M, S, md, 2, d) / (s0 * s0 * M);
+            } else {
+                const double mp = std::floor(J_max / (d + 1));
+                const double Mp = r * mp;
+                const double s0p = greenhall_sz(0.0, mp, 2, d);
+                inv = greenhall_basic_sum(std::min(Mp, (d + 1) * mp), Mp, mp, mp, 2, d) / (s0p * s0p * Mp) * (mp / md);
+            }
         } else {
             const double a0 = binomial(4 * d, 2 * d) / (binomial(2 * d, d) * binomial(2 * d, d));
             inv = (a0 - 0.5 * d / r) / M;
