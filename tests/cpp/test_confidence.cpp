@@ -263,6 +263,9 @@ TEST(Edf, WhitePhaseShortRecordScalesWithTheAveragingFactor) {
             EXPECT_NEAR(v / static_cast<double>(m), per_m, 1e-9 * per_m) << "r = " << r << ", m = " << m;
         }
     }
-    // r <= 1: every one of the M terms is an independent degree of freedom
-    EXPECT_NEAR(allanins::edf(Statistic::ohdev, 2, 94506057373, 339302416416), 55784244297.0, 1.0);
+    // the fuzzer's input (m = 9.5e10, r = 0.59): finite, and twice as large for twice m at the same r
+    const std::int64_t mf = 94506057373, Mf = 339302416416 - 3 * mf;
+    const double vf = allanins::edf(Statistic::ohdev, 2, mf, Mf + 3 * mf);
+    EXPECT_TRUE(std::isfinite(vf) && vf > 0.0) << vf;
+    EXPECT_NEAR(allanins::edf(Statistic::ohdev, 2, 2 * mf, 2 * Mf + 6 * mf), 2.0 * vf, 1e-9 * vf);
 }

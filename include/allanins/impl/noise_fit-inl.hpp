@@ -607,6 +607,18 @@ inline void fit_channel(const FitPoints& d, double tau0, const NoiseFitOptions& 
     out.models[static_cast<std::size_t>(c)] = model;
 }
 
+/// A result for C channels: every coefficient zero and unresolved, one (empty) model per channel.
+inline NoiseCoefficients sized_coefficients(Eigen::Index C) {
+    NoiseCoefficients out;
+    out.value.setZero(C, kNoiseTerms);
+    out.sigma.setZero(C, kNoiseTerms);
+    out.resolved.setConstant(C, kNoiseTerms, false);
+    out.squared.setZero(C, kNoiseTerms);
+    out.squared_sd.setZero(C, kNoiseTerms);
+    out.models.resize(static_cast<std::size_t>(C));
+    return out;
+}
+
 }  // namespace detail
 
 ALLANINS_INLINE NoiseCoefficients fit_noise(const AllanResult& r, const ConfidenceResult& ci, const NoiseFitOptions& opt) {
@@ -614,14 +626,8 @@ ALLANINS_INLINE NoiseCoefficients fit_noise(const AllanResult& r, const Confiden
     ALLANINS_CHECK(opt.iterations >= 1, "iterations must be >= 1, got ", opt.iterations);
     ALLANINS_CHECK(opt.max_gauss_markov >= 0 && opt.max_sinusoids >= 0, "the numbers of components must be >= 0");
     const Eigen::Index M = r.dev.rows(), C = r.dev.cols();
-    NoiseCoefficients out;
+    NoiseCoefficients out = detail::sized_coefficients(C);
     out.fitted = true;
-    out.value.setZero(C, kNoiseTerms);
-    out.sigma.setZero(C, kNoiseTerms);
-    out.resolved.setConstant(C, kNoiseTerms, false);
-    out.squared.setZero(C, kNoiseTerms);
-    out.squared_sd.setZero(C, kNoiseTerms);
-    out.models.resize(static_cast<std::size_t>(C));
     out.quality.resize(static_cast<std::size_t>(C));
     std::vector<detail::FitPoints> pts(static_cast<std::size_t>(C));
     const bool monotone = ci.alpha.rows() == M && ci.alpha.cols() == C;
@@ -663,13 +669,7 @@ ALLANINS_INLINE NoiseCoefficients fit_noise(const AllanResult& r, const Confiden
 ALLANINS_INLINE NoiseCoefficients read_slopes(const AllanResult& r, const ConfidenceResult& ci, double min_edf) {
     detail::check_fit_input(r, ci);
     const Eigen::Index C = r.dev.cols();
-    NoiseCoefficients out;
-    out.value.setZero(C, kNoiseTerms);
-    out.sigma.setZero(C, kNoiseTerms);
-    out.resolved.setConstant(C, kNoiseTerms, false);
-    out.squared.setZero(C, kNoiseTerms);
-    out.squared_sd.setZero(C, kNoiseTerms);
-    out.models.resize(static_cast<std::size_t>(C));
+    NoiseCoefficients out = detail::sized_coefficients(C);
     const double slope_of[kNoiseTerms] = {-1.0, -0.5, 0.0, 0.5, 1.0};
     const double floor_factor = flicker_floor_factor();  // 0.6643
     for (Eigen::Index c = 0; c < C; ++c) {
