@@ -141,52 +141,119 @@ template <typename Scalar>
     throw_invalid("the samples of channel ", c, " are too large to be summed in double precision");
 }
 
-/// Sum of (x[i] - ref) over the @p n samples at @p x, in double (vectorised). Not finite when a sample is not.
+/// s + e = a + b exactly (Knuth's TwoSum).
+inline void two_sum(double a, double b, double& s, double& e) {
+    s = a + b;
+    const double bb = s - a;
+    e = (a - (s - bb)) + (b - bb);
+}
+
+/// p + e = a * b exactly (with a fused multiply-add).
+inline void two_prod(double a, double b, double& p, double& e) {
+    p = a * b;
+    e = std::fma(a, b, -p);
+}
+
+/// Compensated sum of (x[i] - ref) over the @p n samples at @p x, in double: eight Kahan sums side by
+/// side (independent chains), then combined with compensation, so that the error stays at a few ulps of
+/// the result whatever n. Returns the sum; @p comp receives what its compensation still held back (the
+/// exact sum is about sum - comp). Not finite when a sample is not.
 template <typename Scalar>
-double sum_minus(const Scalar* x, Eigen::Index n, double ref) {
-    return (Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>(x, n).template cast<double>().array() - ref).sum();
+double compensated_sum_minus(const Scalar* x, Eigen::Index n, double ref, double& comp) {
+    constexpr Eigen::Index kLanes = 8;
+    double s[kLanes] = {}, c[kLanes] = {};
+    Eigen::Index i = 0;
+    for (; i + kLanes <= n; i += kLanes) {
+#if defined(__GNUC__)
+#pragma GCC unroll 8
+#endif
+        for (Eigen::Index l = 0; l < kLanes; ++l) kahan_add(s[l], c[l], static_cast<double>(x[i + l]) - ref);
+    }
+    for (Eigen::Index l = 0; i < n; ++i, ++l) kahan_add(s[l], c[l], static_cast<double>(x[i]) - ref);
+    double sum = 0.0, sc = 0.0;
+    for (Eigen::Index l = 0; l < kLanes; ++l) {
+        kahan_add(sum, sc, s[l]);
+        kahan_add(sum, sc, -c[l]);
+    }
+    comp = sc;
+    return sum;
 }
 
 /// u[1..N] = Kahan-compensated running sum of (x[i] - mean) * scale, u[0] = 0, for the N contiguous
-/// samples at @p x of channel @p c (x may be u + 1).
+/// samples at @p x of channel @p c (x may be u + 1: each sample is read before the point that takes its
+/// place is written).
 template <typename Scalar>
 void integrate(const Scalar* x, Eigen::Index N, Eigen::Index c, double scale, double* u) {
     u[0] = 0.0;
     constexpr Eigen::Index kLanes = 8, kParts = 2 * kLanes;
     // The record is cut into kParts parts of L samples (the last may be shorter), or kept whole when
-    // short; the parts are the same whatever the thread count, and so is the result.
-    // 1. The mean: the parts' sums of (x - x[0]), so that a large constant cancels exactly.
-    // 2. Each part's own compensated running sum of (x - mean) * scale, from zero. Eight parts advance
+    // short; the parts are the same whatever the thread count, and so is the result. Two passes over the
+    // samples:
+    // 1. Each part's compensated sum of (x - ref), ref the mean of the first samples, so that a large
+    //    constant cancels exactly and the sums stay small. Their total gives the mean, and each part's
+    //    own total of (x - mean) * scale, from which the start of every part follows (a compensated sum
+    //    of the totals before it).
+    // 2. Each part's compensated running sum of (x - mean) * scale, from its start. Eight parts advance
     //    together: eight independent chains hide the latency of the dependent additions.
-    // 3. Each part's start, the compensated sum of the totals of the parts before it, is added to it.
-    //    Taking the totals from step 2 itself (not from a separate sum) leaves no step at the joins.
+    // A join between two parts differs from one long chain by the rounding of the part's terms, a few
+    // ulps of the phase, like any other point.
     const Eigen::Index parts = N < 64 * kParts ? 1 : kParts;
     const Eigen::Index L = (N + parts - 1) / parts;
     auto length = [L, N](Eigen::Index k) { return std::min(N, (k + 1) * L) - k * L; };
-    const double ref = static_cast<double>(x[0]);
-    double part_sum[kParts], total[kParts], total_c[kParts];
-    const bool threads = 4.0 * static_cast<double>(N) >= kParallelWork;
+    const Eigen::Index n_ref = std::min<Eigen::Index>(N, 64);
+    double ref = 0.0;
+    for (Eigen::Index i = 0; i < n_ref; ++i) ref += static_cast<double>(x[i]);
+    ref /= static_cast<double>(n_ref);
+    if (!std::isfinite(ref)) ref = 0.0;  // the sums below name the sample
+    double part_sum[kParts], part_c[kParts], start[kParts];
+    // on two threads from 1.25e6 samples: the two passes then take about 1.5 ms on one core
+    const bool threads = 16.0 * static_cast<double>(N) >= kParallelWork;
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) if (threads)
 #endif
-    for (Eigen::Index k = 0; k < parts; ++k) part_sum[k] = sum_minus(x + k * L, length(k), ref);
+    for (Eigen::Index k = 0; k < parts; ++k) part_sum[k] = compensated_sum_minus(x + k * L, length(k), ref, part_c[k]);
     double sum = 0.0, sum_c = 0.0;
     for (Eigen::Index k = 0; k < parts; ++k) {
         if (!std::isfinite(part_sum[k])) throw_first_non_finite(x, N, c);
         kahan_add(sum, sum_c, part_sum[k]);
+        kahan_add(sum, sum_c, -part_c[k]);
     }
-    const double mean = ref + sum / static_cast<double>(N);
+    const double mean = ref + (sum - sum_c) / static_cast<double>(N);
     if (!std::isfinite(mean)) throw_first_non_finite(x, N, c);
     if (parts == 1) {
         double s = 0.0, k = 0.0;
         for (Eigen::Index i = 0; i < N; ++i) u[i + 1] = kahan_add(s, k, (static_cast<double>(x[i]) - mean) * scale);
         return;
     }
+    {
+        // The part's total of (x - mean) * scale is its sum of (x - ref) less length * (mean - ref), times
+        // scale: a difference of two numbers much larger than itself, so it is formed in double-double
+        // (error-free sums and products), and so are the starts. A join then differs from a continued chain
+        // only by the rounding of the part's own terms.
+        double off_hi, off_lo;  // mean - ref, exactly
+        two_sum(mean, -ref, off_hi, off_lo);
+        double s_hi = 0.0, s_lo = 0.0;
+        for (Eigen::Index k = 0; k < kParts; ++k) {
+            start[k] = s_hi + s_lo;
+            const double len = static_cast<double>(length(k));
+            double h, l, p_hi, p_lo, t_hi, t_lo, e;
+            two_sum(part_sum[k], -part_c[k], h, l);
+            two_prod(len, off_hi, p_hi, p_lo);
+            p_lo += len * off_lo;
+            two_sum(h, -p_hi, t_hi, t_lo);
+            t_lo += l - p_lo;
+            two_prod(t_hi, scale, h, l);
+            l += t_lo * scale;
+            two_sum(s_hi, h, s_hi, e);
+            s_lo += e + l;
+        }
+    }
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) if (threads)
 #endif
     for (Eigen::Index g = 0; g < 2; ++g) {
-        double ss[kLanes] = {}, cc[kLanes] = {};
+        double ss[kLanes], cc[kLanes] = {};
+        for (Eigen::Index k = 0; k < kLanes; ++k) ss[k] = start[g * kLanes + k];
         const Eigen::Index shortest = length(g * kLanes + kLanes - 1);  // only the very last part is shorter
         const Scalar* xg = x + g * kLanes * L;
         double* ug = u + 1 + g * kLanes * L;
@@ -200,22 +267,7 @@ void integrate(const Scalar* x, Eigen::Index N, Eigen::Index c, double scale, do
         for (Eigen::Index j = shortest; j < L; ++j)
             for (Eigen::Index k = 0; k < kLanes - 1; ++k)
                 ug[k * L + j] = kahan_add(ss[k], cc[k], (static_cast<double>(xg[k * L + j]) - mean) * scale);
-        for (Eigen::Index k = 0; k < kLanes; ++k) {
-            total[g * kLanes + k] = ss[k];
-            total_c[g * kLanes + k] = cc[k];
-        }
     }
-    double start[kParts];
-    double s = 0.0, sc = 0.0;
-    for (Eigen::Index k = 0; k < kParts; ++k) {
-        start[k] = s;
-        kahan_add(s, sc, total[k]);
-        kahan_add(s, sc, -total_c[k]);  // what the part's own compensation still held back
-    }
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) if (threads)
-#endif
-    for (Eigen::Index k = 1; k < kParts; ++k) Eigen::Map<Eigen::ArrayXd>(u + 1 + k * L, length(k)) += start[k];
 }
 
 /// Overlapping Allan sum: sum_{i<n} (u[i+2m] - 2u[i+m] + u[i])^2 over the n terms at @p u (the kernel

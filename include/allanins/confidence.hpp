@@ -11,7 +11,7 @@
 ///     using the lag 1 autocorrelation", EFTF 2004) when the phase decimated by m has at least
 ///     30 points: remove a quadratic from the decimated phase, difference it until rho = r1/(1+r1)
 ///     < 0.25 (at most 2 times for the Allan family, 3 for the Hadamard), alpha = 2 - 2d - round(2 rho)
-///     (on at most the first 131072 decimated points, detail::kAcfMaxPoints);
+///     (on at most the first 16384 decimated points, detail::kAcfMaxPoints);
 ///   * otherwise by the B1 ratio (Barnes 1969; SP 1065 section 5.6.2: classical over Allan variance of
 ///     the non-overlapping averages at tau, compared with its theoretical value for each mu, decided at
 ///     geometric means; for the overlapping statistics the denominator is the overlapping Allan
@@ -75,62 +75,21 @@ void chi2_interval(double dev, double edf, double cl, double& lo, double& hi);
 
 namespace detail {
 
-/// The lag-1 ACF identification reads at most this many decimated points (the first ones): its
-/// statistical error there, about 1/sqrt(n) = 0.003 in r1, is far below the decision steps of 0.25 in
-/// rho, and it keeps the identification of a long record cheaper than the deviation itself.
-constexpr std::size_t kAcfMaxPoints = std::size_t(1) << 17;
+/// The lag-1 ACF identification reads at most this many decimated points (the first ones): the
+/// standard error of r1 there, about 1/sqrt(n) = 0.008, is 30 times below the decision steps of 0.25 in
+/// rho, and it keeps the identification of a long record cheaper than the deviation itself (at m >= 8
+/// every point is a cache miss). On the ADIS16405 session 1 record (six channels, mixed noise types)
+/// every tau gets the same type as with 2^17 points.
+constexpr std::size_t kAcfMaxPoints = std::size_t(1) << 14;
 
-/// Lag-1 autocorrelation of the @p n values at @p x (Riley & Greenhall 2004, eq. 2). Two vectorised
-/// passes (the mean, then both sums), with no temporary.
-double lag1_acf(const double* x, Eigen::Index n);
-double lag1_acf(const std::vector<double>& x);
-
-/// Removes the least-squares quadratic in the index from the @p n values at @p x (t in [-1, 1]).
-/// On that symmetric grid the odd power sums vanish and the even ones have closed forms, so the normal
-/// equations split into c1 = b1 / s2 and a 2 x 2 system for c0, c2; the data are read in two vectorised
-/// passes (the moments b0, b1, b2, then the subtraction).
-void remove_quadratic(double* x, Eigen::Index n);
-void remove_quadratic(std::vector<double>& x);
-
-/// Lag-1 ACF noise identification of phase decimated by m (see the design note). The decimated
-/// points and their differences live in a per-thread scratch that is not zeroed (detail::PhaseRecord).
+/// Lag-1 ACF noise identification of the @p n phase points at @p u decimated by @p m (see the design
+/// note): the decimated points (at most kAcfMaxPoints), less their least-squares quadratic, differenced
+/// until rho < 0.25 or @p dmax times. Each step is one vectorised pass over the points (the lag-1 sums
+/// are taken about a mean known in closed form), in a per-thread scratch that is kept between calls.
+int noise_id_acf(const double* u, std::size_t n, std::int64_t m, int dmax);
 template <typename Record>
 int noise_id_acf(const Record& u, std::int64_t m, int dmax) {
-    const std::size_t n_dec = (u.size() + static_cast<std::size_t>(m) - 1) / static_cast<std::size_t>(m);
-    const std::size_t n0 = std::min(n_dec, kAcfMaxPoints);
-    // one scratch per thread, kept between calls: a fresh 2 MB block would be faulted in page by page
-    // every time, which cost more than the identification itself
-    thread_local PhaseRecord buf;
-    if (buf.size() < 2 * n0) buf.resize(2 * n0);
-    double* x = buf.data();
-    double* y = x + n0;
-    const double* src = u.data();
-    const auto step = static_cast<std::size_t>(m);
-    if (step >= 8) {
-        // every point on its own cache line: ask for the lines ahead, so that many misses overlap
-        constexpr std::size_t kAhead = 16;
-        const std::size_t lead = std::min(n0, kAhead);
-        for (std::size_t j = 0; j < lead; ++j) x[j] = src[j * step];
-        for (std::size_t j = lead; j < n0; ++j) {
-#if defined(__GNUC__)
-            if (j + kAhead < n0) __builtin_prefetch(src + (j + kAhead) * step);
-#endif
-            x[j] = src[j * step];
-        }
-    } else {
-        for (std::size_t i = 0, j = 0; j < n0; i += step, ++j) x[j] = src[i];
-    }
-    auto n = static_cast<Eigen::Index>(n0);
-    remove_quadratic(x, n);
-    for (int d = 0;; ++d) {
-        const double r1 = lag1_acf(x, n);
-        const double rho = r1 / (1.0 + r1);
-        if (rho < 0.25 || d >= dmax) return 2 - 2 * d - static_cast<int>(std::lround(2.0 * rho));
-        Eigen::Map<Eigen::ArrayXd>(y, n - 1) =
-            Eigen::Map<const Eigen::ArrayXd>(x + 1, n - 1) - Eigen::Map<const Eigen::ArrayXd>(x, n - 1);
-        std::swap(x, y);
-        --n;
-    }
+    return noise_id_acf(u.data(), u.size(), m, dmax);
 }
 
 /// Theoretical B1 ratio for N averages and tau exponent mu of the Allan variance (Barnes 1969).
@@ -190,6 +149,24 @@ B1Step noise_id_b1_ratio(const Record& u, std::int64_t m, int fallback, bool ove
 /// frequency noise (0) at averaging factor m (SP 1065 section 5.6.3; theory with f_h = 1 / (2 tau0)).
 int noise_id_rn(double mvar, double ovar, std::int64_t m);
 
+/// The R(n) ratio's modified Allan variances are exact (the statistic itself) for records of at most
+/// this many phase points. For longer ones they are estimated from the windows that start at every b-th
+/// point, b = max(1, m / kRnWindowsPerFactor), instead of at every point: windows that overlap by more
+/// than 1 - 1/kRnWindowsPerFactor add almost no information, and the ratio only decides between noise
+/// types whose R(n) differ by a factor of 2 or more. That turns a pass of four streams over the record
+/// for each averaging factor (all of them at large m) into one pass for all of them.
+constexpr std::int64_t kRnExactPoints = std::int64_t(1) << 16;
+constexpr std::int64_t kRnWindowsPerFactor = 32;
+
+/// The running sums of the phase at every 64th point, sums[k] = sum_{i < 64 k} u[i] for
+/// k = 0 .. nx / 64 (compensated), which rn_modified_variance() reads for a long record; empty for a
+/// record of at most kRnExactPoints points.
+std::vector<double> rn_prefix(const double* u, Eigen::Index nx);
+
+/// The modified Allan variance of the @p nx phase points at @p u at averaging factor @p m for the R(n)
+/// decision: exact, or from every b-th window (see kRnExactPoints), with @p prefix = rn_prefix(u, nx).
+double rn_modified_variance(const double* u, Eigen::Index nx, std::int64_t m, const std::vector<double>& prefix);
+
 /// B1-ratio noise identification (with R(n) for phase noise) at averaging factor m; returns
 /// `fallback` when there are fewer than 3 averages.
 template <typename Record>
@@ -198,9 +175,7 @@ int noise_id_b1(const Record& u, std::int64_t m, int fallback, bool overlapping,
     const B1Step b = noise_id_b1_ratio(u, m, fallback, overlapping, ovar_hint);
     if (!b.need_rn) return b.alpha;
     const auto nx = static_cast<Eigen::Index>(u.size());
-    const double md = static_cast<double>(m);
-    const double n_mod = static_cast<double>(nx - 3 * m + 1);
-    return noise_id_rn(modified_allan_sum(u.data(), nx, m) / (2.0 * md * md * md * md * n_mod), b.ovar, m);
+    return noise_id_rn(rn_modified_variance(u.data(), nx, m, rn_prefix(u.data(), nx)), b.ovar, m);
 }
 
 }  // namespace detail

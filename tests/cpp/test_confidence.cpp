@@ -177,6 +177,50 @@ TEST(NoiseIdB1, ShortRecordsFallBackToB1) {
     (void)y;
 }
 
+// A record longer than kRnExactPoints: the R(n) ratio's modified Allan variance comes from every b-th
+// window and running sums of the phase (rn_prefix). Checked against the statistic itself (every window)
+// at the large m where B1 asks for R(n): the estimate follows it and the decision is the same.
+TEST(NoiseIdRn, LongRecordsEstimateTheModifiedVarianceFromFewerWindows) {
+    namespace d = allanins::detail;
+    const Eigen::Index n = 300'000;
+    ASSERT_GT(n, d::kRnExactPoints);
+    for (int alpha : {2, 0, -2}) {
+        const auto y = power_law_rate<double>(alpha, n, 40 + alpha);
+        d::PhaseRecord u;
+        d::to_phase(y, 0, DataType::rate, 1.0, u);
+        const auto nx = static_cast<Eigen::Index>(u.size());
+        const std::vector<double> prefix = d::rn_prefix(u.data(), nx);
+        ASSERT_EQ(static_cast<Eigen::Index>(prefix.size()), nx / 64 + 1);
+        long double run = 0.0L, abs_sum = 0.0L;
+        for (Eigen::Index i = 0; i < nx; ++i) {
+            if (i % 64 == 0) {
+                ASSERT_NEAR(prefix[static_cast<std::size_t>(i / 64)], static_cast<double>(run),
+                            1e-14 * static_cast<double>(abs_sum) + 1e-300) << "alpha " << alpha << " at " << i;
+            }
+            run += u[static_cast<std::size_t>(i)];
+            abs_sum += std::fabs(u[static_cast<std::size_t>(i)]);
+        }
+        for (std::int64_t m : {nx / 30, nx / 12, nx / 5 + 7}) {
+            const double md = static_cast<double>(m);
+            const double exact = d::modified_allan_sum(u.data(), nx, m) /
+                                 (2.0 * md * md * md * md * static_cast<double>(nx - 3 * m + 1));
+            const double est = d::rn_modified_variance(u.data(), nx, m, prefix);
+            EXPECT_NEAR(est / exact, 1.0, 0.05) << "alpha " << alpha << " m " << m;
+            const double ovar = d::overlapping_allan_sum(u.data(), nx - 2 * m, m) /
+                                (2.0 * md * md * static_cast<double>(nx - 2 * m));
+            EXPECT_EQ(d::noise_id_rn(est, ovar, m), d::noise_id_rn(exact, ovar, m)) << "alpha " << alpha << " m " << m;
+        }
+    }
+    // a short record is exact
+    const auto y = power_law_rate<double>(2, 5000, 9);
+    d::PhaseRecord u;
+    d::to_phase(y, 0, DataType::rate, 1.0, u);
+    const auto nx = static_cast<Eigen::Index>(u.size());
+    EXPECT_TRUE(d::rn_prefix(u.data(), nx).empty());
+    const double exact = d::modified_allan_sum(u.data(), nx, 300) / (2.0 * std::pow(300.0, 4) * static_cast<double>(nx - 900 + 1));
+    EXPECT_EQ(d::rn_modified_variance(u.data(), nx, 300, {}), exact);
+}
+
 TEST(Coverage, WhiteFrequencyIntervalsCoverTheTruth) {
     // white FM of unit variance: oadev(tau) = 1 / sqrt(m) exactly; the 68.3 % interval must hold it in
     // about 68 % of records at every tau

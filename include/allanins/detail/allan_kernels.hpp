@@ -154,6 +154,52 @@ void add_group_sums(const double* u, Index len, const std::int64_t* m, double* o
     }
 }
 
+/// The moments of the @p n values at @p x for a least-squares quadratic in t_j = (j - half) * inv:
+/// out = {sum x, sum x t, sum x t^2}.
+inline void acf_moments(const double* x, Index n, double half, double inv, double* out) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    for (Index j = 0; j < n; ++j) {
+        const double t = (static_cast<double>(j) - half) * inv;
+        s0 += x[j];
+        s1 += x[j] * t;
+        s2 += x[j] * t * t;
+    }
+    out[0] = s0;
+    out[1] = s1;
+    out[2] = s2;
+}
+
+/// The residuals e_j = x_j - (c[0] + c[1] t_j + c[2] t_j^2) of the @p n values at @p x (t_j as in
+/// acf_moments) into @p e, with out = {sum e, sum e^2, sum_{j < n-1} e_j e_{j+1}}.
+inline void acf_residual(const double* x, Index n, double half, double inv, const double* c, double* e,
+                         double* out) {
+    double s1 = 0.0, s2 = 0.0, p = 0.0;
+    for (Index j = 0; j < n; ++j) {
+        const double t = (static_cast<double>(j) - half) * inv;
+        e[j] = x[j] - (c[0] + t * (c[1] + t * c[2]));
+        s1 += e[j];
+        s2 += e[j] * e[j];
+        if (j > 0) p += e[j - 1] * e[j];
+    }
+    out[0] = s1;
+    out[1] = s2;
+    out[2] = p;
+}
+
+/// The first differences y_j = x_{j+1} - x_j of the @p n values at @p x into @p y (n - 1 values), with
+/// out = {sum (y - mu)^2, sum_{j < n-2} (y_j - mu)(y_{j+1} - mu)} about the given mean @p mu.
+inline void acf_difference(const double* x, Index n, double mu, double* y, double* out) {
+    double s2 = 0.0, p = 0.0;
+    for (Index j = 0; j + 1 < n; ++j) {
+        y[j] = x[j + 1] - x[j];
+        const double d = y[j] - mu;
+        s2 += d * d;
+        if (j + 2 < n) p += d * ((x[j + 2] - x[j + 1]) - mu);
+    }
+    out[0] = s2;
+    out[1] = p;
+}
+
 #if defined(ALLANINS_X86_DISPATCH)
 // The same group sums compiled for AVX2 + FMA and for AVX-512F (see detail/simd.hpp for why and how).
 #define ALLANINS_SIMD_NS avx2
@@ -172,21 +218,34 @@ void add_group_sums(const double* u, Index len, const std::int64_t* m, double* o
 #undef ALLANINS_SIMD_BYTES
 #endif
 
-/// The group-sum kernels of one instruction-set level: [order 2, 3][G = 1, 4].
+/// The kernels of one instruction-set level: the group sums g[order 2, 3][G - 1] for G = 1 .. 4 averaging
+/// factors at a time, and the three passes of the lag-1 ACF noise identification.
 struct GroupKernels {
     using Fn = void (*)(const double*, Index, const std::int64_t*, double*);
-    Fn g1[2], g4[2];
+    Fn g[2][4];
+    void (*moments)(const double*, Index, double, double, double*);
+    void (*residual)(const double*, Index, double, double, const double*, double*, double*);
+    void (*difference)(const double*, Index, double, double*, double*);
 };
 
 inline GroupKernels group_kernels_for(SimdLevel level) {
 #if defined(ALLANINS_X86_DISPATCH)
-    if (level == SimdLevel::avx512)
-        return {{&avx512::group_sums_2x1, &avx512::group_sums_3x1}, {&avx512::group_sums_2x4, &avx512::group_sums_3x4}};
-    if (level == SimdLevel::avx2)
-        return {{&avx2::group_sums_2x1, &avx2::group_sums_3x1}, {&avx2::group_sums_2x4, &avx2::group_sums_3x4}};
+#define ALLANINS_GROUP_KERNELS(NS)                                                                     \
+    GroupKernels {                                                                                     \
+        {{&NS::group_sums_2x1, &NS::group_sums_2x2, &NS::group_sums_2x3, &NS::group_sums_2x4},         \
+         {&NS::group_sums_3x1, &NS::group_sums_3x2, &NS::group_sums_3x3, &NS::group_sums_3x4}},        \
+            &NS::acf_moments, &NS::acf_residual, &NS::acf_difference                                   \
+    }
+    if (level == SimdLevel::avx512) return ALLANINS_GROUP_KERNELS(avx512);
+    if (level == SimdLevel::avx2) return ALLANINS_GROUP_KERNELS(avx2);
+#undef ALLANINS_GROUP_KERNELS
 #endif
     (void)level;
-    return {{&add_group_sums<2, 1>, &add_group_sums<3, 1>}, {&add_group_sums<2, 4>, &add_group_sums<3, 4>}};
+    return {{{&add_group_sums<2, 1>, &add_group_sums<2, 2>, &add_group_sums<2, 3>, &add_group_sums<2, 4>},
+             {&add_group_sums<3, 1>, &add_group_sums<3, 2>, &add_group_sums<3, 3>, &add_group_sums<3, 4>}},
+            &acf_moments,
+            &acf_residual,
+            &acf_difference};
 }
 
 /// The kernels of simd_level(), chosen once per process.
@@ -210,7 +269,7 @@ void overlapping_sums(const double* u, Index nx, const std::vector<std::int64_t>
     const auto K = static_cast<Index>(ms.size());
     std::fill(sums, sums + K, 0.0);
     if (K == 0) return;
-    const GroupKernels::Fn group1 = group_kernels().g1[Order - 2], group4 = group_kernels().g4[Order - 2];
+    const GroupKernels::Fn* group = group_kernels().g[Order - 2];  // group[G - 1]: G factors at a time
     auto terms = [&](Index k) { return nx - Order * static_cast<Index>(ms[static_cast<std::size_t>(k)]); };
     const Index blocks = (terms(0) + B - 1) / B;
     double work = 0.0;
@@ -234,19 +293,20 @@ void overlapping_sums(const double* u, Index nx, const std::vector<std::int64_t>
 #endif
         for (Index b = 0; b < blocks; ++b) {
             const Index i0 = b * B;
-            Index k = 0;
-            // groups of G: all G run over the shortest length among them, the longer ones finish alone
-            for (; k + G <= K && terms(k + G - 1) > i0; k += G) {
-                const Index len = std::min(B, terms(k + G - 1) - i0);
-                group4(u + i0, len, &ms[static_cast<std::size_t>(k)], mine + k);
-                for (int g = 0; g < G - 1; ++g) {
+            // groups of up to G consecutive factors that still have terms in this block (the terms
+            // decrease with m, so these are the first ones of a group): all run over the shortest length
+            // among them, the longer ones finish alone
+            for (Index k = 0; k < K && terms(k) > i0; k += G) {
+                int active = 1;
+                while (active < G && k + active < K && terms(k + active) > i0) ++active;
+                const Index len = std::min(B, terms(k + active - 1) - i0);
+                group[active - 1](u + i0, len, &ms[static_cast<std::size_t>(k)], mine + k);
+                for (int g = 0; g < active - 1; ++g) {
                     const Index own = std::min(B, terms(k + g) - i0);
                     if (own > len)
-                        group1(u + i0 + len, own - len, &ms[static_cast<std::size_t>(k + g)], mine + k + g);
+                        group[0](u + i0 + len, own - len, &ms[static_cast<std::size_t>(k + g)], mine + k + g);
                 }
             }
-            for (; k < K && terms(k) > i0; ++k)
-                group1(u + i0, std::min(B, terms(k) - i0), &ms[static_cast<std::size_t>(k)], mine + k);
         }
     }
     for (int t = 0; t < threads; ++t)

@@ -89,11 +89,110 @@ ALLANINS_SIMD_FN inline void group_sums_2x4(const double* u, Index len, const st
 ALLANINS_SIMD_FN inline void group_sums_2x1(const double* u, Index len, const std::int64_t* m, double* out) {
     group_sums<2, 1>(u, len, m, out);
 }
+ALLANINS_SIMD_FN inline void group_sums_2x3(const double* u, Index len, const std::int64_t* m, double* out) {
+    group_sums<2, 3>(u, len, m, out);
+}
+ALLANINS_SIMD_FN inline void group_sums_2x2(const double* u, Index len, const std::int64_t* m, double* out) {
+    group_sums<2, 2>(u, len, m, out);
+}
+ALLANINS_SIMD_FN inline void group_sums_3x3(const double* u, Index len, const std::int64_t* m, double* out) {
+    group_sums<3, 3>(u, len, m, out);
+}
+ALLANINS_SIMD_FN inline void group_sums_3x2(const double* u, Index len, const std::int64_t* m, double* out) {
+    group_sums<3, 2>(u, len, m, out);
+}
 ALLANINS_SIMD_FN inline void group_sums_3x4(const double* u, Index len, const std::int64_t* m, double* out) {
     group_sums<3, 4>(u, len, m, out);
 }
 ALLANINS_SIMD_FN inline void group_sums_3x1(const double* u, Index len, const std::int64_t* m, double* out) {
     group_sums<3, 1>(u, len, m, out);
+}
+
+/// The same contracts as detail::acf_moments, acf_residual and acf_difference (allan_kernels.hpp).
+ALLANINS_SIMD_FN inline void acf_moments(const double* x, Index n, double half, double inv, double* out) {
+    vd b0{}, b1{}, b2{}, idx;
+    for (Index k = 0; k < W; ++k) idx[k] = static_cast<double>(k);
+    Index j = 0;
+    for (; j + W <= n; j += W) {
+        vd v, t;
+        load(v, x + j);
+        t = (idx + static_cast<double>(j) - half) * inv;
+        const vd vt = v * t;
+        b0 += v;
+        b1 += vt;
+        b2 += vt * t;
+    }
+    double s0 = hsum(b0), s1 = hsum(b1), s2 = hsum(b2);
+    for (; j < n; ++j) {
+        const double t = (static_cast<double>(j) - half) * inv;
+        s0 += x[j];
+        s1 += x[j] * t;
+        s2 += x[j] * t * t;
+    }
+    out[0] = s0;
+    out[1] = s1;
+    out[2] = s2;
+}
+
+ALLANINS_SIMD_INLINE void acf_poly(vd& e, const double* x, double j, const vd& idx, double half, double inv,
+                                   const double* c) {
+    vd v, t;
+    load(v, x);
+    t = (idx + j - half) * inv;
+    e = v - (c[0] + t * (c[1] + t * c[2]));
+}
+
+ALLANINS_SIMD_FN inline void acf_residual(const double* x, Index n, double half, double inv, const double* c,
+                                          double* e, double* out) {
+    vd s1{}, s2{}, p{}, idx;
+    for (Index k = 0; k < W; ++k) idx[k] = static_cast<double>(k);
+    Index j = 0;
+    for (; j + W < n; j += W) {
+        vd a, b;
+        acf_poly(a, x + j, static_cast<double>(j), idx, half, inv, c);
+        acf_poly(b, x + j + 1, static_cast<double>(j + 1), idx, half, inv, c);
+        __builtin_memcpy(e + j, &a, sizeof a);
+        s1 += a;
+        s2 += a * a;
+        p += a * b;
+    }
+    double r1 = hsum(s1), r2 = hsum(s2), rp = hsum(p);
+    const Index tail = j;  // the pairs (i, i + 1) with i < tail are counted
+    for (; j < n; ++j) {
+        const double t = (static_cast<double>(j) - half) * inv;
+        e[j] = x[j] - (c[0] + t * (c[1] + t * c[2]));
+        r1 += e[j];
+        r2 += e[j] * e[j];
+        if (j > tail) rp += e[j - 1] * e[j];
+    }
+    out[0] = r1;
+    out[1] = r2;
+    out[2] = rp;
+}
+
+ALLANINS_SIMD_FN inline void acf_difference(const double* x, Index n, double mu, double* y, double* out) {
+    vd s2{}, p{};
+    Index j = 0;
+    for (; j + W + 2 <= n; j += W) {
+        vd a, b, c;
+        load(a, x + j);
+        load(b, x + j + 1);
+        load(c, x + j + 2);
+        const vd d0 = (b - a) - mu, d1 = (c - b) - mu;
+        const vd y0 = b - a;
+        __builtin_memcpy(y + j, &y0, sizeof y0);
+        s2 += d0 * d0;
+        p += d0 * d1;
+    }
+    double r2 = hsum(s2), rp = hsum(p);
+    for (; j + 1 < n; ++j) {
+        y[j] = x[j + 1] - x[j];
+        const double d = y[j] - mu;
+        r2 += d * d;
+        if (j + 2 < n) rp += d * ((x[j + 2] - x[j + 1]) - mu);
+    }
+    out[0] = r2;
+    out[1] = rp;
 }
 
 #undef ALLANINS_SIMD_FN

@@ -30,42 +30,120 @@ ALLANINS_INLINE void chi2_interval(double dev, double edf, double cl, double& lo
 }
 
 namespace detail {
-ALLANINS_INLINE double lag1_acf(const double* x, Eigen::Index n) {
-    if (n < 2) return 0.0;
-    Eigen::Map<const Eigen::ArrayXd> v(x, n);
-    const double mean = v.mean();
-    const double den = (v - mean).square().sum();
-    const double num = ((v.head(n - 1) - mean) * (v.tail(n - 1) - mean)).sum();
-    return den > 0.0 ? num / den : 0.0;
+ALLANINS_INLINE int noise_id_acf(const double* src, std::size_t n_phase, std::int64_t m, int dmax) {
+    const auto step = static_cast<std::size_t>(m);
+    const std::size_t n_dec = (n_phase + step - 1) / step;
+    const std::size_t n0 = std::min(n_dec, kAcfMaxPoints);
+    // one scratch per thread, kept between calls: a fresh block would be faulted in page by page every
+    // time, which cost more than the identification itself
+    thread_local PhaseRecord buf;
+    if (buf.size() < 2 * n0) buf.resize(2 * n0);
+    double* x = buf.data();
+    double* y = x + n0;
+    if (step >= 8) {
+        // every point on its own cache line: ask for the lines ahead, so that many misses overlap
+        constexpr std::size_t kAhead = 32;
+        const std::size_t lead = std::min(n0, kAhead);
+        for (std::size_t j = 0; j < lead; ++j) x[j] = src[j * step];
+        for (std::size_t j = lead; j < n0; ++j) {
+#if defined(__GNUC__)
+            if (j + kAhead < n0) __builtin_prefetch(src + (j + kAhead) * step);
+#endif
+            x[j] = src[j * step];
+        }
+    } else {
+        for (std::size_t i = 0, j = 0; j < n0; i += step, ++j) x[j] = src[i];
+    }
+    const GroupKernels& kernel = group_kernels();
+    auto n = static_cast<Eigen::Index>(n0);
+    // the least-squares quadratic in t = (j - half) / half, on [-1, 1]: there the odd power sums vanish
+    // and the even ones have closed forms, so the normal equations split into c1 = b1 / s2 and a 2 x 2
+    // system for c0 and c2
+    double rho = 0.0;
+    {
+        const double nd = static_cast<double>(n);
+        const double half = 0.5 * (nd - 1.0), inv = 1.0 / half;
+        double b[3], c[3] = {0.0, 0.0, 0.0}, sums[3];
+        if (n >= 3) {
+            kernel.moments(x, n, half, inv, b);
+            const double q2 = nd * (nd * nd - 1.0) / 12.0;  // sum of (j - half)^2
+            const double q4 = nd * (nd * nd - 1.0) * (3.0 * nd * nd - 7.0) / 240.0;  // of (j - half)^4
+            const double s0 = nd, s2 = q2 * inv * inv, s4 = q4 * inv * inv * inv * inv;
+            const double det = s0 * s4 - s2 * s2;
+            c[0] = (s4 * b[0] - s2 * b[2]) / det;
+            c[1] = b[1] / s2;
+            c[2] = (s0 * b[2] - s2 * b[0]) / det;
+        }
+        kernel.residual(x, n, n >= 2 ? half : 0.0, n >= 2 ? inv : 0.0, c, y, sums);
+        std::swap(x, y);
+        // about the residuals' own mean mu (zero but for rounding):
+        // sum (e - mu)^2 = S2 - S1 mu, sum (e_j - mu)(e_j+1 - mu) = P - mu (2 S1 - e_0 - e_n-1) + (n - 1) mu^2
+        const double mu = n >= 1 ? sums[0] / nd : 0.0;
+        const double den = sums[1] - sums[0] * mu;
+        const double num = n >= 2 ? sums[2] - mu * (2.0 * sums[0] - x[0] - x[n - 1]) + (nd - 1.0) * mu * mu : 0.0;
+        const double r1 = n >= 2 && den > 0.0 ? num / den : 0.0;
+        rho = r1 / (1.0 + r1);
+    }
+    for (int d = 0;; ++d) {
+        if (rho < 0.25 || d >= dmax) return 2 - 2 * d - static_cast<int>(std::lround(2.0 * rho));
+        // the first differences, about their mean (x_n-1 - x_0) / (n - 1)
+        double sums[2];
+        const double mu = n >= 2 ? (x[n - 1] - x[0]) / static_cast<double>(n - 1) : 0.0;
+        kernel.difference(x, n, mu, y, sums);
+        std::swap(x, y);
+        --n;
+        const double r1 = n >= 2 && sums[0] > 0.0 ? sums[1] / sums[0] : 0.0;
+        rho = r1 / (1.0 + r1);
+    }
 }
 }  // namespace detail
 
 namespace detail {
-ALLANINS_INLINE double lag1_acf(const std::vector<double>& x) {
-    return lag1_acf(x.data(), static_cast<Eigen::Index>(x.size()));
+ALLANINS_INLINE std::vector<double> rn_prefix(const double* u, Eigen::Index nx) {
+    std::vector<double> sums;
+    if (nx <= kRnExactPoints) return sums;
+    constexpr Eigen::Index kBlock = 64;
+    const Eigen::Index blocks = nx / kBlock;
+    sums.resize(static_cast<std::size_t>(blocks + 1));
+    sums[0] = 0.0;
+    // the blocks' own sums (a pass over the record, on two threads for a long one), then their running sum
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) if (static_cast<double>(nx) >= kParallelWork / 16)
+#endif
+    for (Eigen::Index k = 0; k < blocks; ++k)
+        sums[static_cast<std::size_t>(k + 1)] = Eigen::Map<const Eigen::VectorXd>(u + k * kBlock, kBlock).sum();
+    double s = 0.0, c = 0.0;
+    for (Eigen::Index k = 1; k <= blocks; ++k) {
+        kahan_add(s, c, sums[static_cast<std::size_t>(k)]);
+        sums[static_cast<std::size_t>(k)] = s - c;
+    }
+    return sums;
 }
-}  // namespace detail
 
-namespace detail {
-ALLANINS_INLINE void remove_quadratic(double* x, Eigen::Index n) {
-    if (n < 3) return;
-    const double nd = static_cast<double>(n);
-    const double half = 0.5 * (nd - 1.0), inv = 1.0 / half;
-    // sum over i of (i - half)^2 and (i - half)^4, i = 0..n-1
-    const double q2 = nd * (nd * nd - 1.0) / 12.0;
-    const double q4 = nd * (nd * nd - 1.0) * (3.0 * nd * nd - 7.0) / 240.0;
-    const double s0 = nd, s2 = q2 * inv * inv, s4 = q4 * inv * inv * inv * inv;
-    Eigen::Map<Eigen::ArrayXd> v(x, n);
-    const auto t = (Eigen::ArrayXd::LinSpaced(n, 0.0, nd - 1.0) - half) * inv;
-    const double b0 = v.sum(), b1 = (v * t).sum(), b2 = (v * t.square()).sum();
-    const double det = s0 * s4 - s2 * s2;
-    const double c0 = (s4 * b0 - s2 * b2) / det, c1 = b1 / s2, c2 = (s0 * b2 - s2 * b0) / det;
-    v -= c0 + t * (c1 + t * c2);
+ALLANINS_INLINE double rn_modified_variance(const double* u, Eigen::Index nx, std::int64_t m,
+                                            const std::vector<double>& prefix) {
+    const Eigen::Index mm = static_cast<Eigen::Index>(m);
+    const Eigen::Index n_mod = nx - 3 * mm + 1;
+    const double md = static_cast<double>(m);
+    if (nx <= kRnExactPoints || prefix.empty())
+        return sum_sq_mod(u, nx, mm) / (2.0 * md * md * md * md * static_cast<double>(n_mod));
+    ALLANINS_ASSERT(static_cast<Eigen::Index>(prefix.size()) == nx / 64 + 1);
+    auto running = [u, &prefix](Eigen::Index p) {  // sum_{i < p} u[i]
+        const Eigen::Index k = p / 64;
+        double v = prefix[static_cast<std::size_t>(k)];
+        for (Eigen::Index i = k * 64; i < p; ++i) v += u[i];
+        return v;
+    };
+    const Eigen::Index b = std::max<Eigen::Index>(1, mm / kRnWindowsPerFactor);
+    double sum = 0.0;
+    Eigen::Index count = 0;
+    for (Eigen::Index j = 0; j < n_mod; j += b, ++count) {
+        // the window sum s_j of the second differences, from four running sums
+        const double s = (running(j + 3 * mm) - running(j)) - 3.0 * (running(j + 2 * mm) - running(j + mm));
+        sum += s * s;
+    }
+    return sum / (2.0 * md * md * md * md * static_cast<double>(count));
 }
-}  // namespace detail
-
-namespace detail {
-ALLANINS_INLINE void remove_quadratic(std::vector<double>& x) { remove_quadratic(x.data(), static_cast<Eigen::Index>(x.size())); }
 }  // namespace detail
 
 namespace detail {
@@ -117,13 +195,14 @@ ALLANINS_INLINE void identify_from_phase(const AllanResult& r, PhaseView u, Eige
     const Eigen::Index M = r.dev.rows();
     const Statistic s = r.statistic;
     const auto nx = static_cast<std::int64_t>(u.size());
-    // at most kAcfMaxPoints decimated points per tau, read with a stride of m and worked over several
-    // times in cache: about 3 ns a point, 12 of kParallelWork's units. On two threads when the taus
-    // together read enough of them.
+    // at most kAcfMaxPoints decimated points per tau, read with a stride of m and worked over a few
+    // times in cache. On two threads when the taus together read enough of them, or when the record is
+    // long enough for its sweep to have used two threads (M x nx operations): the threads are then awake.
     double work = 0.0;
     for (Eigen::Index k = 0; k < M; ++k)
         work += 12.0 * static_cast<double>(std::min<std::int64_t>(r.n_phase / r.m[static_cast<std::size_t>(k)] + 1,
                                                                  static_cast<std::int64_t>(kAcfMaxPoints)));
+    work = std::max(work, static_cast<double>(M) * static_cast<double>(nx));
     std::vector<B1Step> b1(static_cast<std::size_t>(M));
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(dynamic, 1) if (work >= kParallelWork)
@@ -139,18 +218,22 @@ ALLANINS_INLINE void identify_from_phase(const AllanResult& r, PhaseView u, Eige
                 noise_id_b1_ratio(u, m, -100, s != Statistic::adev && s != Statistic::hdev, hint);
         }
     }
-    // R(n) where B1 points at phase noise: a modified Allan sum over the record each, a few large m
+    // R(n) where B1 points at phase noise, at a few large m: for a long record all of them from one
+    // pass that takes running sums of the phase (rn_prefix), for a short one a modified Allan sum each
+    bool any_rn = false;
+    for (const B1Step& b : b1) any_rn = any_rn || b.need_rn;
+    if (any_rn) {
+        const auto n_points = static_cast<Eigen::Index>(nx);
+        const std::vector<double> prefix = rn_prefix(u.data(), n_points);
 #if defined(_OPENMP)
-#pragma omp parallel for schedule(dynamic, 1) if (work >= kParallelWork)
+#pragma omp parallel for schedule(dynamic, 1) if (prefix.empty() && work >= kParallelWork)
 #endif
-    for (Eigen::Index k = 0; k < M; ++k) {
-        B1Step& b = b1[static_cast<std::size_t>(k)];
-        if (!b.need_rn) continue;
-        const std::int64_t m = r.m[static_cast<std::size_t>(k)];
-        const double md = static_cast<double>(m);
-        const double mvar = sum_sq_mod(u.data(), static_cast<Eigen::Index>(nx), m) /
-                            (2.0 * md * md * md * md * static_cast<double>(nx - 3 * m + 1));
-        b.alpha = noise_id_rn(mvar, b.ovar, m);
+        for (Eigen::Index k = 0; k < M; ++k) {
+            B1Step& b = b1[static_cast<std::size_t>(k)];
+            if (!b.need_rn) continue;
+            const std::int64_t m = r.m[static_cast<std::size_t>(k)];
+            b.alpha = noise_id_rn(rn_modified_variance(u.data(), n_points, m, prefix), b.ovar, m);
+        }
     }
     for (Eigen::Index k = 0; k < M; ++k) {
         const int a = b1[static_cast<std::size_t>(k)].alpha;
