@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Time allanins' overlapping Allan deviation against allantools and allan-variance on the same data,
-in the same run: median wall time, ratio, peak memory beyond the input, and the largest relative
-difference of the results.
+in the same run: median wall time, its ratio to allanins' bare call (no intervals, the work the peers
+do) and to its default call (with 68.3 % intervals, what users run), peak memory beyond the input, and
+the largest relative difference of the results.
 
     python3 bench/compare_peers.py                       # N = 1.44e6, 1e7, 8.64e7; octave and 100/decade
     python3 bench/compare_peers.py --sizes 1440000 --repeats 5
@@ -125,7 +126,12 @@ def main() -> int:
     args = ap.parse_args()
     peers = args.tools.split(",")
     rows = []
-    print(f"{'N':>10} {'grid':>8} {'tool':>15} {'median s':>10} {'ratio':>7} {'extra mem':>10} {'max rel diff':>13}")
+    import allanins
+
+    print(f"allanins {allanins.__version__}: compiled for {allanins._core.compiled_for()}, "
+          f"Allan kernels at run time: {allanins._core.simd_level()}")
+    print(f"{'N':>10} {'grid':>8} {'tool':>18} {'median s':>10} {'/ bare':>7} {'/ default':>9} {'extra mem':>10} "
+          f"{'max rel diff':>13}")
     for n in [int(float(s)) for s in args.sizes.split(",")]:
         reps = args.repeats or (7 if n <= 2_000_000 else 3 if n <= 20_000_000 else 1)
         for grid in args.grids.split(","):
@@ -136,18 +142,26 @@ def main() -> int:
                 print(f"allanins failed: {err}")
                 return 1
             t_ours = float(np.median(ours["times"]))
-            line = f"{n:>10} {grid:>8} {'allanins':>15} {t_ours:>10.4f} {'1':>7} {ours['extra'] / ours['input']:>9.2f}x {'':>13}"
-            print(line, flush=True)
-            rows.append((n, grid, "allanins", t_ours, 1.0, ours["extra"] / ours["input"], None))
-            for tool in ["allanins+intervals"] + peers:
-                info, err = run(tool, grid, n, max(reps, 9) if tool == "allanins+intervals" else reps)
+            # the default call (68.3 % intervals) is what users run: every peer is also divided by it
+            default, err = run("allanins+intervals", grid, n, max(reps, 9))
+            if default is None:
+                print(f"allanins with intervals failed: {err}")
+                return 1
+            t_default = float(np.median(default["times"]))
+            for tool, info in (("allanins", ours), ("allanins+intervals", default)):
+                t = float(np.median(info["times"]))
+                print(f"{n:>10} {grid:>8} {tool:>18} {t:>10.4f} {t / t_ours:>7.2f} {t / t_default:>9.2f} "
+                      f"{info['extra'] / info['input']:>9.2f}x {'':>13}", flush=True)
+                rows.append((n, grid, tool, t, t / t_ours, info["extra"] / info["input"], None))
+            for tool in peers:
+                info, err = run(tool, grid, n, reps)
                 if info is None:
-                    print(f"{n:>10} {grid:>8} {tool:>15} failed: {err}")
+                    print(f"{n:>10} {grid:>8} {tool:>18} failed: {err}")
                     continue
                 t = float(np.median(info["times"]))
-                diff = largest_rel_diff(ours, info, n) if tool != "allanins+intervals" else float("nan")
-                print(f"{n:>10} {grid:>8} {tool:>15} {t:>10.4f} {t / t_ours:>7.1f} {info['extra'] / info['input']:>9.2f}x "
-                      f"{diff:>13.2e}", flush=True)
+                diff = largest_rel_diff(ours, info, n)
+                print(f"{n:>10} {grid:>8} {tool:>18} {t:>10.4f} {t / t_ours:>7.1f} {t / t_default:>9.1f} "
+                      f"{info['extra'] / info['input']:>9.2f}x {diff:>13.2e}", flush=True)
                 rows.append((n, grid, tool, t, t / t_ours, info["extra"] / info["input"], diff))
     return 0
 

@@ -8,7 +8,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'confidence', 'deviation', 'deviation_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'welch_psd']
+__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'welch_psd']
 class InvalidArgument(ValueError):
     pass
 class ScaleFactorInput:
@@ -471,6 +471,12 @@ def N_from_psd(S: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> ty
 def chi2_quantile(p: typing.SupportsFloat | typing.SupportsIndex, nu: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
     p-quantile of the chi-squared distribution with nu degrees of freedom.
+    """
+def compiled_for() -> str:
+    """
+    The instruction set this module and its core were compiled for: 'x86-64 baseline (portable)' for the
+    default build and the wheels, whose Allan kernels still choose AVX2 or AVX-512 at run time
+    (simd_level()).
     """
 @typing.overload
 def confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:

@@ -129,6 +129,24 @@ void bind_allan(py::module_& m) {
         "simd_level", [] { return std::string(name(simd_level())); },
         "Instruction-set level of the Allan kernels in this process: 'baseline', 'avx2' or 'avx512' (the best\n"
         "the CPU has, capped by the environment variable ALLANINS_ISA, read at the first call).");
+    m.def(
+        "compiled_for",
+        [] {
+#if defined(__AVX512F__)
+            return std::string("x86-64 with AVX-512F (ALLANINS_NATIVE=ON or similar flags)");
+#elif defined(__AVX2__)
+            return std::string("x86-64 with AVX2 (ALLANINS_NATIVE=ON or similar flags)");
+#elif defined(__x86_64__)
+            return std::string("x86-64 baseline (portable)");
+#elif defined(__aarch64__)
+            return std::string("aarch64");
+#else
+            return std::string("other");
+#endif
+        },
+        "The instruction set this module and its core were compiled for: 'x86-64 baseline (portable)' for the\n"
+        "default build and the wheels, whose Allan kernels still choose AVX2 or AVX-512 at run time\n"
+        "(simd_level()).");
 }
 
 }  // namespace allanins::python
