@@ -3,6 +3,7 @@ wall time and peak memory of `allanins.analyze` against the record's size.
 
     PYTHONPATH=build/pypkg python3 bench/bench_big_records.py                   # CSV rates, N = 1.44e6, 8.64e7
     PYTHONPATH=build/pypkg python3 bench/bench_big_records.py --n 5e8 --channels 1 --no-csv
+    PYTHONPATH=build/pypkg python3 bench/bench_big_records.py --n 1e5 --no-csv --big-csv 8.64e7   # the 7 GB CSV
 
 Every measurement runs in a fresh Python process; its peak resident memory is VmHWM of
 /proc/self/status (ru_maxrss would carry the parent's peak over fork and exec). It would also count
@@ -112,6 +113,58 @@ def write_npy(path: str, n: int, channels: int, seed: int = 1) -> None:
     w.close()
 
 
+def write_big_csv(path: str, n: int, rate: float, seed: int = 1) -> None:
+    """t (s, 3 decimals) + 6 channels (rad/s and m/s^2, 9 decimals) at ``rate`` Hz, written by polars
+    in chunks (numpy.savetxt would take minutes for gigabytes)."""
+    import polars as pl
+
+    rng = np.random.default_rng(seed)
+    chunk = 1 << 22
+    names = ["gx", "gy", "gz", "ax", "ay", "az"]
+    with open(path, "wb") as fh:
+        for s in range(0, n, chunk):
+            m = min(chunk, n - s)
+            cols = {"t": np.arange(s, s + m) / rate}
+            cols.update({nm: rng.standard_normal(m) * 1e-3 for nm in names})
+            pl.DataFrame(cols).write_csv(fh, include_header=s == 0, float_precision=9)
+
+
+CHILD_CONVERT = HWM + r"""
+import sys, time
+import allanins.io
+t0 = time.perf_counter()
+allanins.io.csv_to_npy(sys.argv[1], sys.argv[2], gyro_unit="rad/s", accel_unit="m/s^2")
+print(f"{time.perf_counter() - t0:.3f} {hwm()}")
+"""
+
+
+def big_csv(scratch: str, n: int, rate: float) -> None:
+    """The CSV path of a record larger than the CSV rates' file (issue 11: 24 h at 1 kHz, six channels,
+    about 7 GB of text): analysed from the CSV itself (read whole into one channel-major block), and
+    converted to a .npy and analysed one channel at a time."""
+    path = os.path.join(scratch, "big.csv")
+    t0 = time.perf_counter()
+    write_big_csv(path, n, rate)
+    gb = os.path.getsize(path) / 1e9
+    copy_mb = n * 6 * 8 / 1e6
+    print(f"\nbig CSV: {n} rows x (t + 6 channels) at {rate:g} Hz, {gb:.2f} GB (written in "
+          f"{time.perf_counter() - t0:.0f} s); 1 copy of the samples = {copy_mb:.0f} MB")
+    print(f"{'path':>34} {'wall s':>8} {'GB/s':>6} {'peak RSS MB':>12} {'peak/copy':>10}")
+    wall, base, rss = run(CHILD_ANALYZE, path, rate, 0, 0)
+    print(f"{'analyze big.csv (in memory)':>34} {wall:>8.1f} {gb / wall:>6.2f} {rss:>12.0f} {rss / copy_mb:>10.2f}",
+          flush=True)
+    npy = path + ".npy"
+    wall_c, rss_c = run(CHILD_CONVERT, path, npy)
+    print(f"{'convert big.csv big.npy':>34} {wall_c:>8.1f} {gb / wall_c:>6.2f} {rss_c:>12.0f} {rss_c / copy_mb:>10.2f}",
+          flush=True)
+    os.remove(path)
+    wall_a, base, rss_a = run(CHILD_ANALYZE, npy, rate, 0, 1)
+    print(f"{'analyze big.npy --low-memory':>34} {wall_a:>8.1f} {'':>6} {rss_a:>12.0f} {rss_a / copy_mb:>10.2f}")
+    print(f"{'convert, then analyze':>34} {wall_c + wall_a:>8.1f} {gb / (wall_c + wall_a):>6.2f} "
+          f"{max(rss_c, rss_a):>12.0f} {max(rss_c, rss_a) / copy_mb:>10.2f}", flush=True)
+    os.remove(npy)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", default="1.44e6,8.64e7", help="rows (samples per channel), comma-separated")
@@ -123,6 +176,8 @@ def main() -> int:
     ap.add_argument("--rate", type=float, default=1000.0)
     ap.add_argument("--simulate", type=int, default=0)
     ap.add_argument("--dir", default=None)
+    ap.add_argument("--big-csv", type=float, default=0,
+                    help="also time the CSV path of a record of this many rows (8.64e7: 24 h at 1 kHz, 7 GB)")
     args = ap.parse_args()
     scratch = tempfile.mkdtemp(prefix="allanins-bench-", dir=args.dir)
     t_start = time.perf_counter()
@@ -162,6 +217,8 @@ def main() -> int:
                 print(f"{n:>10.3g} {mode:>9} {wall:>8.2f} {rss:>12.0f} {base:>12.0f} {copy_mb:>10.0f} "
                       f"{(rss - base) / copy_mb:>17.2f}", flush=True)
             os.remove(path)
+        if args.big_csv:
+            big_csv(scratch, int(args.big_csv), args.rate)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     print("load average at the end (1, 5, 15 min): %.2f %.2f %.2f" % os.getloadavg())

@@ -39,6 +39,7 @@
 #include "allanins/navigation.hpp"
 #include "allanins/sensor_errors.hpp"
 #include "allanins/trajectory.hpp"
+#include "allanins/units.hpp"
 
 namespace allanins {
 
@@ -122,7 +123,7 @@ struct ModelOptions {
     VerticalChannel vertical = VerticalChannel::free;  ///< local-level: the vertical channel
     bool earth_rate = true;                          ///< local-level: include the Earth rate (false: a non-rotating Earth)
     Scalar baro_k1 = Scalar(3e-2);                   ///< baro loop gain on the height error, 1/s
-    Scalar baro_k2 = Scalar(3e-4 + 2 * 9.80665 / 6371000.0);  ///< gain into the vertical acceleration, 1/s^2
+    Scalar baro_k2 = Scalar(3e-4 + 2 * units::g0 / 6371000.0);  ///< gain into the vertical acceleration, 1/s^2
     Scalar baro_k3 = Scalar(1e-6);                   ///< gain of the acceleration-correction integrator, 1/s^3
 
     /// @throws allanins::invalid_argument for unknown enumerators or baro gains that are not finite and > 0.

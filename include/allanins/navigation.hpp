@@ -38,6 +38,7 @@
 #include "allanins/errors.hpp"
 #include "allanins/rk4.hpp"
 #include "allanins/trajectory.hpp"
+#include "allanins/units.hpp"
 
 namespace allanins {
 
@@ -163,7 +164,7 @@ public:
         for (Eigen::Index i = 0; i < n; ++i)
             ALLANINS_CHECK(std::abs(rph_deg(i, 1)) < Scalar(89.9), "NavigationTrajectory: pitch must be within (-89.9, 89.9) deg, got ",
                            rph_deg(i, 1), " at sample ", i);
-        const double d2r = 3.14159265358979323846 / 180.0;
+        const double d2r = units::deg;
         t_.assign(t.data(), t.data() + n);
         s_.resize(static_cast<std::size_t>(n));
         q_.resize(static_cast<std::size_t>(n));
@@ -174,8 +175,8 @@ public:
             pitch[i] = rph_deg(i, 1) * d2r;
             head[i] = rph_deg(i, 2) * d2r;
             if (i > 0) {
-                roll[i] = roll[i - 1] + std::remainder(roll[i] - roll[i - 1], 2 * 3.14159265358979323846);
-                head[i] = head[i - 1] + std::remainder(head[i] - head[i - 1], 2 * 3.14159265358979323846);
+                roll[i] = roll[i - 1] + std::remainder(roll[i] - roll[i - 1], 2 * units::pi);
+                head[i] = head[i - 1] + std::remainder(head[i] - head[i - 1], 2 * units::pi);
             }
         }
         std::vector<double> tt(t.data(), t.data() + n);
@@ -313,7 +314,7 @@ private:
         for (Eigen::Index i = 0; i < alt_m.size(); ++i)
             ALLANINS_CHECK(alt_m(i) > Scalar(-1e4) && alt_m(i) < Scalar(1e5), "NavigationTrajectory: altitude must be within (-10, 100) km, got ",
                            alt_m(i), " m at sample ", i);
-        return Scalar(normal_gravity(double(lat_deg(0)) * 3.14159265358979323846 / 180.0, double(alt_m(0))));
+        return Scalar(normal_gravity(double(lat_deg(0)) * units::deg, double(alt_m(0))));
     }
 
     /// Derivative at x[i] of the polynomial through the (up to) five samples nearest to i.
@@ -351,7 +352,7 @@ private:
         ALLANINS_CHECK(std::isfinite(speed) && speed >= Scalar(0), "NavigationTrajectory: speed must be finite and >= 0 m/s, got ", speed);
         ALLANINS_CHECK(std::isfinite(course_deg) && std::isfinite(turn_deg_s), "NavigationTrajectory: course and turn rate must be finite");
         ALLANINS_CHECK(std::isfinite(lat_deg) && std::abs(lat_deg) < Scalar(89.9), "NavigationTrajectory: latitude must be within (-89.9, 89.9) deg, got ", lat_deg);
-        const double d2r = 3.14159265358979323846 / 180.0;
+        const double d2r = units::deg;
         const double n_d = std::ceil(double(duration) / double(dt) - 1e-9);
         const Eigen::Index n = static_cast<Eigen::Index>(n_d) + 1;
         ALLANINS_CHECK(n <= 100000000, "NavigationTrajectory: too many samples (", n, "); use a larger dt");
@@ -379,7 +380,7 @@ private:
             lon(i) = Scalar(y(1) / d2r);
             altv(i) = Scalar(h);
             vel.row(i) << Scalar(V * std::cos(y(2))), Scalar(V * std::sin(y(2))), Scalar(0);
-            rph.row(i) << Scalar(roll / d2r), Scalar(0), Scalar(std::remainder(y(2), 2 * 3.14159265358979323846) / d2r);
+            rph.row(i) << Scalar(roll / d2r), Scalar(0), Scalar(std::remainder(y(2), 2 * units::pi) / d2r);
         }
         return NavigationTrajectory(t, lat, lon, altv, vel, rph);
     }

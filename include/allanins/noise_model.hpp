@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "allanins/errors.hpp"
+#include "allanins/units.hpp"
 
 namespace allanins {
 
@@ -35,7 +36,7 @@ constexpr int kNoiseTerms = 5;
 
 /// sqrt(2 ln 2 / pi) = 0.6643: the Allan deviation of unit flicker noise, and the factor between the
 /// floor of an Allan-deviation curve and the bias instability B (IEEE Std 952 annex C).
-inline double flicker_floor_factor() { return std::sqrt(2.0 * std::log(2.0) / 3.14159265358979323846); }
+inline double flicker_floor_factor() { return std::sqrt(2.0 * std::log(2.0) / units::pi); }
 
 /// Basis function of power-law term @p j (0..4 = Q, N, B, K, R) at averaging time @p tau (s): the Allan
 /// variance of a unit coefficient.
@@ -43,7 +44,7 @@ inline double noise_basis(int j, double tau) {
     switch (j) {
         case 0: return 3.0 / (tau * tau);
         case 1: return 1.0 / tau;
-        case 2: return 2.0 * std::log(2.0) / 3.14159265358979323846;
+        case 2: return 2.0 * std::log(2.0) / units::pi;
         case 3: return tau / 3.0;
         case 4: return 0.5 * tau * tau;
         default: return std::numeric_limits<double>::quiet_NaN();
@@ -72,7 +73,7 @@ inline double gauss_markov_avar(double tau, double T) {
 
 /// Allan variance at @p tau (s) of a sinusoid of unit amplitude and frequency @p f (Hz).
 inline double sinusoid_avar(double tau, double f) {
-    const double u = 3.14159265358979323846 * f * tau;
+    const double u = units::pi * f * tau;
     const double s = std::sin(u);
     return s * s * s * s / (u * u);
 }

@@ -15,6 +15,7 @@
 
 #include "allanins/config.hpp"
 #include "allanins/errors.hpp"
+#include "allanins/units.hpp"
 
 namespace allanins {
 
@@ -256,16 +257,13 @@ private:
     }
 };
 
-/// @name Unit conversions (MODEL.md section 2)
+/// @name Unit conversions (MODEL.md section 2), from units.hpp: deg/sqrt(h) -> rad/sqrt(s),
+/// m/s/sqrt(h) -> m/s/sqrt(s), deg/h -> rad/s, arcmin -> rad
 /// @{
-/// @brief deg/sqrt(h) -> rad/sqrt(s).
-inline constexpr double deg_per_sqrt_h = 3.14159265358979323846 / 180.0 / 60.0;
-/// @brief m/s/sqrt(h) -> m/s/sqrt(s).
-inline constexpr double m_per_s_per_sqrt_h = 1.0 / 60.0;
-/// @brief deg/h -> rad/s.
-inline constexpr double deg_per_h = 3.14159265358979323846 / 180.0 / 3600.0;
-/// @brief arcmin -> rad.
-inline constexpr double arcmin = 3.14159265358979323846 / 180.0 / 60.0;
+using units::arcmin;
+using units::deg_per_h;
+using units::deg_per_sqrt_h;
+using units::m_per_s_per_sqrt_h;
 /// @}
 
 /// @brief The article's sensor errors (MODEL.md sections 2 and 4), SI: Table 2 bias instabilities
@@ -335,7 +333,7 @@ std::pair<Scalar, Scalar> gauss_markov_from_allan(Scalar B, Scalar tau_min) {
     ALLANINS_CHECK(std::isfinite(B) && B >= Scalar(0), "gauss_markov_from_allan: B must be finite and >= 0, got ", B);
     ALLANINS_CHECK(std::isfinite(tau_min) && tau_min > Scalar(0),
                    "gauss_markov_from_allan: tau_min must be finite and > 0 s, got ", tau_min);
-    const Scalar floor = Scalar(2 * std::log(2.0) / 3.14159265358979323846);  // 0.664^2
+    const Scalar floor = Scalar(2 * std::log(2.0) / units::pi);  // 0.664^2
     return {std::sqrt(floor) * B / Scalar(0.6174), tau_min / Scalar(1.89)};
 }
 

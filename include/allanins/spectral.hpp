@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "allanins/errors.hpp"
+#include "allanins/units.hpp"
 
 namespace allanins {
 
@@ -232,7 +233,7 @@ PsdResult welch_psd(const Eigen::MatrixBase<Derived>& data, double rate_hz, cons
 // The one-sided PSD that welch_psd() returns (and NIST SP 1065's S_y) is twice the two-sided one.
 
 namespace detail {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = units::pi;
 inline void check_level_args(double coef, const char* name, double f_hz) {
     ALLANINS_CHECK(std::isfinite(coef) && coef >= 0.0, name, " must be finite and >= 0, got ", coef);
     ALLANINS_CHECK(std::isfinite(f_hz) && f_hz > 0.0, "frequency must be finite and > 0 Hz, got ", f_hz);

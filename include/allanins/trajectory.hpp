@@ -25,11 +25,12 @@
 
 #include "allanins/config.hpp"
 #include "allanins/errors.hpp"
+#include "allanins/units.hpp"
 
 namespace allanins {
 
 /// @brief Standard gravity, m/s^2 (the default magnitude of g_g in every built-in trajectory).
-inline constexpr double standard_gravity = 9.80665;
+inline constexpr double standard_gravity = units::g0;
 
 /// @brief The inputs the error model samples at one instant.
 template <typename Scalar>

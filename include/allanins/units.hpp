@@ -30,11 +30,13 @@ namespace units {
 
 constexpr double pi = 3.14159265358979323846;
 constexpr double second = 1.0;
+constexpr double minute = 60.0;           ///< s
 constexpr double hour = 3600.0;           ///< s
 constexpr double sqrt_hour = 60.0;        ///< sqrt(s)
 constexpr double deg = pi / 180.0;        ///< rad
+constexpr double arcmin = deg / 60.0;     ///< rad
 constexpr double arcsec = deg / 3600.0;   ///< rad
-constexpr double g0 = 9.80665;            ///< standard gravity, m/s^2
+constexpr double g0 = 9.80665;            ///< standard gravity, m/s^2 (CGPM 1901)
 constexpr double mg = 1e-3 * g0;          ///< m/s^2
 constexpr double ug = 1e-6 * g0;          ///< m/s^2
 

@@ -8,7 +8,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'welch_psd']
+__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'unit_constants', 'welch_psd']
 class InvalidArgument(ValueError):
     pass
 class ScaleFactorInput:
@@ -637,6 +637,11 @@ def synthesize(n: typing.SupportsInt | typing.SupportsIndex, rate: typing.Suppor
     synthesize(n, rate, coeffs, seed, data_type) -> ndarray (n, C)
     
     Low-level entry point; use allanins.synthesize(). coeffs is C x 5 (Q, N, B, K, R), SI.
+    """
+def unit_constants() -> dict:
+    """
+    The constants of include/allanins/units.hpp by name ({'deg': pi/180, 'hour': 3600.0, ...}): the SI
+    value of one unit. allanins.units exposes them as module constants.
     """
 @typing.overload
 def welch_psd(data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, segment_length: typing.SupportsInt | typing.SupportsIndex, overlap: typing.SupportsFloat | typing.SupportsIndex, detrend: str) -> tuple:

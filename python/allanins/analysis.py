@@ -28,6 +28,7 @@ from typing import Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
+from . import units
 from ._core import __version__
 from .progress import Progress
 
@@ -44,7 +45,6 @@ PAPER_ACCEL_BI_M_PER_S2 = (3.4345e-3, 3.4428e-3, 3.4472e-3)
 PAPER_TABLE3_T = (100.0, 600.0)
 PAPER_TABLE3_DS = ((31.11, 33.99, 26.65), (1005.61, 878.86, 589.27))
 
-_DEG = math.pi / 180.0
 CHANNELS = ("acc x", "acc y", "acc z", "gyro x", "gyro y", "gyro z")
 SENSORS = ("accel",) * 3 + ("gyro",) * 3
 _GAP_POLICIES = ("split", "refuse", "ignore")
@@ -61,10 +61,10 @@ class UserError(ValueError):
 def paper_sensor_si() -> Dict[str, object]:
     """The article's sensor errors in SI (SensorErrors field names), MODEL.md sections 2 and 4."""
     return {
-        "accel_vrw": np.array(PAPER_VRW_M_PER_S_PER_SQRT_H) / 60.0,
-        "gyro_arw": np.array(PAPER_ARW_DEG_PER_SQRT_H) * _DEG / 60.0,
+        "accel_vrw": np.array(PAPER_VRW_M_PER_S_PER_SQRT_H) * units.M_PER_S_PER_SQRT_H,
+        "gyro_arw": np.array(PAPER_ARW_DEG_PER_SQRT_H) * units.DEG_PER_SQRT_H,
         "accel_bias_instability": np.array(PAPER_ACCEL_BI_M_PER_S2),
-        "gyro_bias_instability": np.array(PAPER_GYRO_BI_DEG_PER_H) * _DEG / 3600.0,
+        "gyro_bias_instability": np.array(PAPER_GYRO_BI_DEG_PER_H) * units.DEG_PER_H,
         "accel_scale_factor": np.eye(3) * 1e-3, "gyro_scale_factor": np.eye(3) * 1e-3,
         "accel_scale_factor_input": "kinematic_acceleration",
     }
@@ -627,7 +627,7 @@ def _allan_table(r, names: Sequence[str], sensors: Sequence[str], targets=(0.01,
     for k in rows:
         row = [f"{taus[k]:.4g}"]
         for c, s in enumerate(sensors):
-            f = _DEG / 3600.0 if s == "gyro" else 1.0
+            f = units.DEG_PER_H if s == "gyro" else 1.0
             row.append(f"{dev[k, c] / f:.4g} [{lo[k, c] / f:.3g}, {hi[k, c] / f:.3g}]")
         out.append(row)
     header = ["tau, s"] + [f"{n}, {'deg/h' if s == 'gyro' else 'm/s^2'}" for n, s in zip(names, sensors)]
@@ -693,7 +693,7 @@ def flight_study(sensor_si: Optional[Dict[str, object]] = None, *, hours: float 
 
     if not (hours > 0 and speed_m_s >= 0 and dt > 0 and every_s > 0):
         raise UserError("the flight needs hours > 0, speed_m_s >= 0, dt > 0 and every_s > 0")
-    t_end = float(hours) * 3600.0
+    t_end = float(hours) * units.HOUR
     fields = sensor_si if sensor_si is not None else {
         k: v for k, v in paper_sensor_si().items() if k in FLIGHT_SOURCES}
     unknown = [k for k in fields if k not in FLIGHT_SOURCES]
@@ -741,7 +741,7 @@ def flight_text(f: dict) -> str:
     for i, t in enumerate(f["t"]):
         if i != len(f["t"]) - 1 and abs(t / 300.0 - round(t / 300.0)) > 1e-9:
             continue  # the table every 5 min (and the end); the plot and the JSON have every sample
-        row = [f"{t / 60:g}", _m(f["article"]["total"][i]), _m(f["local_level"]["total"][i])]
+        row = [f"{t / units.MINUTE:g}", _m(f["article"]["total"][i]), _m(f["local_level"]["total"][i])]
         if ab:
             row += [_m(f["article"]["accel_bias_instability"][i]), _m(f["flat_bias_m"][i]),
                     _m(f["local_level"]["accel_bias_instability"][i]), _m(f["schuler_bound_m"])]
@@ -759,10 +759,10 @@ def flight_text(f: dict) -> str:
            text_table(header, rows)]
     if ab:
         half = f["schuler_period_s"] / 2.0
-        out.append(f"Schuler period here {f['schuler_period_s'] / 60:.2f} min. An accelerometer bias b = "
+        out.append(f"Schuler period here {f['schuler_period_s'] / units.MINUTE:.2f} min. An accelerometer bias b = "
                    f"{f['accel_bias_horizontal']:.4g} m/s^2 (horizontal) grows as b t^2 / 2 on the flat model "
                    f"({_m(f['flat_bias_m'][-1])} m at {hours:g} h) but stays within 2 b / omega_s^2 = "
-                   f"{_m(f['schuler_bound_m'])} m on the Earth, reached at half the period ({half / 60:.1f} min).")
+                   f"{_m(f['schuler_bound_m'])} m on the Earth, reached at half the period ({half / units.MINUTE:.1f} min).")
     out += [f"each source alone at {hours:g} h, m:",
             text_table(["source", "article", "local level", "ratio"], end)]
     return "\n".join(out)
@@ -962,11 +962,12 @@ def demo_study(hours: float = 4.0, rate: float = 100.0, seed: int = 2018, *, pro
         raise UserError("--hours and --rate must be positive")
     prog = Progress.of(progress)
     rate = float(rate)
-    n = int(round(hours * 3600.0 * rate))
+    n = int(round(hours * units.HOUR * rate))
     if n < 64:
         raise UserError(f"the record would have {n} samples; make --hours longer")
-    N_si = np.array(PAPER_VRW_M_PER_S_PER_SQRT_H + tuple(v * _DEG for v in PAPER_ARW_DEG_PER_SQRT_H)) / 60.0
-    B_si = np.array(PAPER_ACCEL_BI_M_PER_S2 + tuple(v * _DEG / 3600.0 for v in PAPER_GYRO_BI_DEG_PER_H))
+    N_si = np.array(tuple(v * units.M_PER_S_PER_SQRT_H for v in PAPER_VRW_M_PER_S_PER_SQRT_H)
+                    + tuple(v * units.DEG_PER_SQRT_H for v in PAPER_ARW_DEG_PER_SQRT_H))
+    B_si = np.array(PAPER_ACCEL_BI_M_PER_S2 + tuple(v * units.DEG_PER_H for v in PAPER_GYRO_BI_DEG_PER_H))
     prog.start(f"synthesizing {hours:g} h at {rate:g} Hz, 6 ch")
     # One call for the six channels (each channel and term has its own random stream).
     record = allanins.synthesize(n, rate, N=N_si, B=B_si, seed=seed, data_type="increment")

@@ -21,14 +21,13 @@ from typing import List, Optional
 
 import numpy as np
 
-from . import __version__
+from . import __version__, units
 from .analysis import (PAPER_TABLE3_DS, PAPER_TABLE3_T, UserError, analyze, budget_text, demo_study, make_sensor,
                        paper_sensor_si, paper_trajectory, position_table, propagate_study, propagation_json)
 from .progress import Progress
 
 __all__ = ["main", "build_parser", "UserError", "Progress"]
 
-_DEG = math.pi / 180.0
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -206,7 +205,7 @@ def _propagate(args: argparse.Namespace) -> int:
     print()
     last = env[-1] if env is not None else cov[-1]
     print(f"at {times[-1]:g} s: velocity error {', '.join(f'{v:.3f}' for v in last[0:3])} m/s, attitude error "
-          f"{', '.join(f'{v / _DEG * 60:.3f}' for v in last[6:9])} arcmin ({'envelope' if env is not None else '1-sigma'})")
+          f"{', '.join(f'{v / units.ARCMIN:.3f}' for v in last[6:9])} arcmin ({'envelope' if env is not None else '1-sigma'})")
     print()
     print(f"error budget at {args.t_end:g} s, position error, m")
     print(budget_text(study))

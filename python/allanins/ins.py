@@ -38,7 +38,7 @@ from typing import Dict, Iterable, List, NamedTuple, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _core
+from . import _core, units
 
 __all__ = [
     "Trajectory", "PaperTrajectory", "LevelFlightTrajectory", "CoordinatedTurnTrajectory", "SampledTrajectory",
@@ -67,12 +67,11 @@ _FIELDS = ERROR_SOURCES  # the SensorErrors field of each source has the source'
 _MODES = ("envelope", "covariance")
 
 # Unit conversions (MODEL.md section 2)
-_DEG = math.pi / 180.0
-_DEG_PER_SQRT_H = _DEG / 60.0          # deg/sqrt(h) -> rad/sqrt(s)
-_PER_SQRT_H = 1.0 / 60.0               # x/sqrt(h) -> x/sqrt(s)
-_DEG_PER_H = _DEG / 3600.0             # deg/h -> rad/s
-_ARCMIN = _DEG / 60.0
-_ARCSEC = _DEG / 3600.0
+_DEG_PER_SQRT_H = units.DEG_PER_SQRT_H  # deg/sqrt(h) -> rad/sqrt(s)
+_PER_SQRT_H = 1.0 / units.SQRT_HOUR     # x/sqrt(h) -> x/sqrt(s)
+_DEG_PER_H = units.DEG_PER_H            # deg/h -> rad/s
+_ARCMIN = units.ARCMIN
+_ARCSEC = units.ARCSEC
 
 
 def _check_real(value, name: str, positive: bool = False) -> float:
@@ -303,7 +302,7 @@ class SensorErrors(_core.SensorErrors):
             ("accel_bias", accel_bias_m_per_s2, "accel_bias_m_per_s2", 1.0),
             ("gyro_rrw", gyro_rrw_deg_per_h_per_sqrt_h, "gyro_rrw_deg_per_h_per_sqrt_h", _DEG_PER_H * _PER_SQRT_H),
             ("accel_rrw", accel_rrw_m_per_s2_per_sqrt_h, "accel_rrw_m_per_s2_per_sqrt_h", _PER_SQRT_H),
-            ("gyro_trend", gyro_trend_deg_per_h2, "gyro_trend_deg_per_h2", _DEG / 3600.0**2),
+            ("gyro_trend", gyro_trend_deg_per_h2, "gyro_trend_deg_per_h2", units.DEG_PER_H2),
             ("accel_trend", accel_trend_m_per_s3, "accel_trend_m_per_s3", 1.0),
             ("gyro_quantization", gyro_quantization_arcsec, "gyro_quantization_arcsec", _ARCSEC),
             ("accel_quantization", accel_quantization_m_per_s, "accel_quantization_m_per_s", 1.0),
@@ -470,7 +469,7 @@ class PaperScenario(NamedTuple):
     sensor: SensorErrors
 
 
-def paper_scenario(g: float = 9.80665) -> PaperScenario:
+def paper_scenario(g: float = units.G0) -> PaperScenario:
     """The article's trajectory and sensor errors (MODEL.md sections 2 and 4), as modifiable objects.
 
     The trajectory: body axes aligned with the geographic axes, Vx 350 -> 50 m/s, Vy 10 -> 70 m/s over

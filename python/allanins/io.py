@@ -26,6 +26,8 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from . import units
+
 __all__ = ["ImuRecord", "ChannelRecord", "Timing", "parse_unit", "unit_to_si", "read_csv", "csv_to_npy", "open_channels",
            "oadev_segments_in_place",
            "read_npy", "read_npz", "read_rosbag", "stack_channels",
@@ -35,17 +37,15 @@ __all__ = ["ImuRecord", "ChannelRecord", "Timing", "parse_unit", "unit_to_si", "
 #: "auto": polars when it is installed (the ``csv`` extra), else numpy; "numpy": always numpy.loadtxt.
 CSV_ENGINE = "auto"
 
-_G0 = 9.80665
-_DEG = math.pi / 180.0
 
 # Base dimensions: (angle, length, time). An SI unit is a factor and a dimension vector.
 _BASE = {
     "rad": (1.0, (1, 0, 0)), "mrad": (1e-3, (1, 0, 0)), "urad": (1e-6, (1, 0, 0)),
-    "deg": (_DEG, (1, 0, 0)), "arcmin": (_DEG / 60.0, (1, 0, 0)), "arcsec": (_DEG / 3600.0, (1, 0, 0)),
+    "deg": (units.DEG, (1, 0, 0)), "arcmin": (units.ARCMIN, (1, 0, 0)), "arcsec": (units.ARCSEC, (1, 0, 0)),
     "m": (1.0, (0, 1, 0)), "mm": (1e-3, (0, 1, 0)), "km": (1e3, (0, 1, 0)),
-    "g": (_G0, (0, 1, -2)), "mg": (1e-3 * _G0, (0, 1, -2)), "ug": (1e-6 * _G0, (0, 1, -2)),
+    "g": (units.G0, (0, 1, -2)), "mg": (units.MG, (0, 1, -2)), "ug": (units.UG, (0, 1, -2)),
     "s": (1.0, (0, 0, 1)), "sec": (1.0, (0, 0, 1)), "ms": (1e-3, (0, 0, 1)), "us": (1e-6, (0, 0, 1)),
-    "ns": (1e-9, (0, 0, 1)), "min": (60.0, (0, 0, 1)), "h": (3600.0, (0, 0, 1)), "hr": (3600.0, (0, 0, 1)),
+    "ns": (1e-9, (0, 0, 1)), "min": (units.MINUTE, (0, 0, 1)), "h": (units.HOUR, (0, 0, 1)), "hr": (units.HOUR, (0, 0, 1)),
     "Hz": (1.0, (0, 0, -1)), "hz": (1.0, (0, 0, -1)),
     "1": (1.0, (0, 0, 0)), "ppm": (1e-6, (0, 0, 0)), "%": (1e-2, (0, 0, 0)),
 }
@@ -657,7 +657,9 @@ def _polars_batches(path, delim, skip, width, cols, ti, sample):
         for df in lf.collect_batches():
             if df.height == 0:
                 continue
-            if df.null_count().sum_horizontal().item() > 0:
+            # a missing value: numpy's path names its line (Series.null_count is the arrays' own count;
+            # DataFrame.null_count would run a query per batch, half the reader's time)
+            if any(df.get_column(nm).null_count() for nm in want):
                 raise _Fallback
             data = [df.get_column(names[i]).to_numpy() for i in cols]
             t = None
@@ -1518,7 +1520,7 @@ def read_trajectory(path: str):
         q = padded(np.column_stack([cols["qw"], cols["qx"], cols["qy"], cols["qz"]]))
         return ins.SampledTrajectory.from_quaternions(t, q, f_b, w_b), span
     if all(k in cols for k in ("yaw", "pitch", "roll")):
-        e = padded(np.column_stack([cols["yaw"], cols["pitch"], cols["roll"]])) * _DEG
+        e = padded(np.column_stack([cols["yaw"], cols["pitch"], cols["roll"]])) * units.DEG
         return ins.SampledTrajectory.from_euler(t, e, f_b, w_b), span
     raise ValueError(f"{path}: give the attitude as qw qx qy qz or yaw pitch roll (deg)")
 

@@ -9,6 +9,8 @@ from typing import Dict, Optional, Sequence
 
 import numpy as np
 
+from . import units
+
 __all__ = ["allan_model", "psd_levels", "plot_allan", "plot_errors"]
 
 _TERM_SLOPE = {"Q": "-1", "N": "-1/2", "B": "0", "K": "+1/2", "R": "+1"}
@@ -42,7 +44,7 @@ def allan_model(tau, Q=0.0, N=0.0, B=0.0, K=0.0, R=0.0, terms: bool = False):
 
 def _engineering(sensor: str):
     # Allan deviation axis unit: deg/h for gyros, m/s^2 for accelerometers.
-    return (math.pi / 180.0 / 3600.0, "deg/h") if sensor == "gyro" else (1.0, "m/s^2")
+    return (units.DEG_PER_H, "deg/h") if sensor == "gyro" else (1.0, "m/s^2")
 
 
 def psd_levels(N: float, B: float, freq) -> tuple:
@@ -212,7 +214,7 @@ def plot_errors(runs: Dict[str, dict], path: str, title: str = "",
     styles = ["-", "--", ":", "-."]
     colors = ["tab:blue", "tab:orange", "tab:green"]
     panels = [("dS", 1.0, "position error, m"), ("dV", 1.0, "velocity error, m/s"),
-              ("dalpha", math.pi / 180.0 / 60.0, "attitude error, arcmin")]
+              ("dalpha", units.ARCMIN, "attitude error, arcmin")]
     for ax, (key, scale, label) in zip(axes, panels):
         for r, (name, run) in enumerate(runs.items()):
             t = np.asarray(run["t"])
@@ -245,7 +247,7 @@ def plot_flight(flight: dict, path: str, title: str = "") -> str:
     2 b / omega_s^2, over the flight in minutes, log scale."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8.0, 5.0))
-    t = np.asarray(flight["t"]) / 60.0
+    t = np.asarray(flight["t"]) / units.MINUTE
     sel = slice(1, None)  # t = 0: zero errors, off a log axis
     ax.semilogy(t[sel], flight["article"]["total"][sel], "-", color="tab:red", lw=1.4,
                 label="article's flat model, all sources")

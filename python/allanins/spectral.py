@@ -11,10 +11,10 @@ standard deviation Q on the integrated angle (Q) and a ramp (R). Records are pur
 seed; each (channel, term) has its own random stream, so channel c does not change when channels are
 added and one term does not change when another is switched on::
 
-    deg = np.pi / 180
+    from allanins import units
     imu = allanins.synthesize(1_440_000, 100.0,                  # 4 h at 100 Hz, 6 channels
-                              N=[1.2997 / 60] * 3 + [0.021115 * deg / 60] * 3,
-                              B=[3.4345e-3] * 3 + [1.8792e-2 * deg / 3600] * 3,
+                              N=[1.2997 * units.M_PER_S_PER_SQRT_H] * 3 + [0.021115 * units.DEG_PER_SQRT_H] * 3,
+                              B=[3.4345e-3] * 3 + [1.8792e-2 * units.DEG_PER_H] * 3,
                               seed=2018, data_type="increment")
 
 The PSD is Welch's (periodic Hann window, 50 % overlap, per-segment mean removal), one-sided, in

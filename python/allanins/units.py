@@ -17,29 +17,55 @@ Every engineering unit is defined once, in C++; this module reads the table from
 
 ``DATA_UNITS`` maps the unit of a recording (of its rate, or of its increments per tick) to the sensor
 kind and the SI value of one unit, so that coefficients fitted to data in deg/s come out in rad/...
+
+The constants themselves (``DEG``, ``HOUR``, ``SQRT_HOUR``, ``G0``, ``DEG_PER_H``, ...) are the SI value of
+one unit, read from the same header: every module of the package takes its conversions from here
+(``tests/python/test_units.py`` rejects a stray one).
 """
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
 from . import _core
 
 __all__ = ["TERMS", "SENSORS", "DATA_UNITS", "engineering_unit", "to_engineering", "from_engineering",
-           "data_unit"]
+           "data_unit", "PI", "SECOND", "MINUTE", "HOUR", "SQRT_HOUR", "DEG", "ARCMIN", "ARCSEC", "G0", "MG", "UG",
+           "DEG_PER_S", "DEG_PER_H", "DEG_PER_SQRT_H", "DEG_PER_H_PER_SQRT_H", "DEG_PER_H2", "M_PER_S_PER_SQRT_H",
+           "M_PER_S_PER_H", "M_PER_S2_PER_SQRT_H", "M_PER_S2_PER_H", "UG_PER_SQRT_HZ"]
 
 TERMS = ("Q", "N", "B", "K", "R")
 SENSORS = ("gyro", "accel")
 
-_DEG = math.pi / 180.0
-_G0 = 9.80665
+_C = _core.unit_constants()
+PI: float = _C["pi"]
+SECOND: float = _C["second"]  #: s
+MINUTE: float = _C["minute"]  #: s
+HOUR: float = _C["hour"]  #: s
+SQRT_HOUR: float = _C["sqrt_hour"]  #: sqrt(s)
+DEG: float = _C["deg"]  #: rad
+ARCMIN: float = _C["arcmin"]  #: rad
+ARCSEC: float = _C["arcsec"]  #: rad
+G0: float = _C["g0"]  #: standard gravity, m/s^2
+MG: float = _C["mg"]  #: m/s^2
+UG: float = _C["ug"]  #: m/s^2
+DEG_PER_S: float = _C["deg_per_s"]  #: rad/s
+DEG_PER_H: float = _C["deg_per_h"]  #: rad/s
+DEG_PER_SQRT_H: float = _C["deg_per_sqrt_h"]  #: rad/sqrt(s)
+DEG_PER_H_PER_SQRT_H: float = _C["deg_per_h_per_sqrt_h"]  #: rad/s/sqrt(s)
+DEG_PER_H2: float = _C["deg_per_h2"]  #: rad/s^2
+M_PER_S_PER_SQRT_H: float = _C["m_per_s_per_sqrt_h"]  #: m/s/sqrt(s)
+M_PER_S_PER_H: float = _C["m_per_s_per_h"]  #: m/s^2
+M_PER_S2_PER_SQRT_H: float = _C["m_per_s2_per_sqrt_h"]  #: m/s^2/sqrt(s)
+M_PER_S2_PER_H: float = _C["m_per_s2_per_h"]  #: m/s^3
+UG_PER_SQRT_HZ: float = _C["ug_per_sqrt_hz"]  #: m/s^2/sqrt(Hz)
+del _C
+
 #: unit of the data -> (sensor, SI value of one unit). Rates, and increments per tick (whose Allan
 #: deviation is a rate: increment unit per second).
 DATA_UNITS = {
-    "rad/s": ("gyro", 1.0), "deg/s": ("gyro", _DEG), "deg/h": ("gyro", _DEG / 3600.0),
-    "rad": ("gyro", 1.0), "deg": ("gyro", _DEG),
-    "m/s^2": ("accel", 1.0), "g": ("accel", _G0), "mg": ("accel", 1e-3 * _G0), "ug": ("accel", 1e-6 * _G0),
+    "rad/s": ("gyro", 1.0), "deg/s": ("gyro", DEG_PER_S), "deg/h": ("gyro", DEG_PER_H),
+    "rad": ("gyro", 1.0), "deg": ("gyro", DEG),
+    "m/s^2": ("accel", 1.0), "g": ("accel", G0), "mg": ("accel", MG), "ug": ("accel", UG),
     "m/s": ("accel", 1.0),
 }
 

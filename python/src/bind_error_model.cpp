@@ -232,10 +232,10 @@ void bind_error_model(py::module_& m) {
             return py::make_tuple(a[0], a[1], a[2]);
         }, "names of the axes of dV, dS, dalpha");
 
-    m.def("normal_gravity", [](double lat_deg, double alt_m) { return normal_gravity(lat_deg * 3.14159265358979323846 / 180.0, alt_m); },
+    m.def("normal_gravity", [](double lat_deg, double alt_m) { return normal_gravity(lat_deg * units::deg, alt_m); },
           py::arg("lat_deg"), py::arg("alt_m") = 0.0, "WGS-84 normal gravity (Somigliana + free air), m/s^2.");
     m.def("schuler_period", [](double lat_deg, double alt_m) {
-              return 2 * 3.14159265358979323846 / schuler_frequency(lat_deg * 3.14159265358979323846 / 180.0, alt_m);
+              return 2 * units::pi / schuler_frequency(lat_deg * units::deg, alt_m);
           }, py::arg("lat_deg"), py::arg("alt_m") = 0.0, "2 pi sqrt((R_N + h) / gamma), s.");
 
     // ---- step-wise propagator ----

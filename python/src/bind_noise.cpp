@@ -220,6 +220,36 @@ void bind_noise(py::module_& m) {
         },
         py::arg("sensor"), py::arg("term"),
         "(name, SI unit, SI value of one engineering unit) for a gyro or accel coefficient (0..4 = Q, N, B, K, R).");
+    m.def(
+        "unit_constants",
+        [] {
+            py::dict d;
+            // every constant of units.hpp, by its C++ name: the SI value of one unit
+            d["pi"] = units::pi;
+            d["second"] = units::second;
+            d["minute"] = units::minute;
+            d["hour"] = units::hour;
+            d["sqrt_hour"] = units::sqrt_hour;
+            d["deg"] = units::deg;
+            d["arcmin"] = units::arcmin;
+            d["arcsec"] = units::arcsec;
+            d["g0"] = units::g0;
+            d["mg"] = units::mg;
+            d["ug"] = units::ug;
+            d["deg_per_s"] = units::deg_per_s;
+            d["deg_per_h"] = units::deg_per_h;
+            d["deg_per_sqrt_h"] = units::deg_per_sqrt_h;
+            d["deg_per_h_per_sqrt_h"] = units::deg_per_h_per_sqrt_h;
+            d["deg_per_h2"] = units::deg_per_h2;
+            d["m_per_s_per_sqrt_h"] = units::m_per_s_per_sqrt_h;
+            d["m_per_s_per_h"] = units::m_per_s_per_h;
+            d["m_per_s2_per_sqrt_h"] = units::m_per_s2_per_sqrt_h;
+            d["m_per_s2_per_h"] = units::m_per_s2_per_h;
+            d["ug_per_sqrt_hz"] = units::ug_per_sqrt_hz;
+            return d;
+        },
+        "The constants of include/allanins/units.hpp by name ({'deg': pi/180, 'hour': 3600.0, ...}): the SI\n"
+        "value of one unit. allanins.units exposes them as module constants.");
 }
 
 }  // namespace allanins::python

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <limits>
 
+#include "allanins/units.hpp"
+
 namespace allanins::detail {
 
 /// Regularized lower incomplete gamma P(a, x), a > 0, x >= 0. Returns the pair (P, Q) through refs so
@@ -80,7 +82,7 @@ inline double gamma_p_inverse(double a, double p) {
     // start is within 1e-6 of the root and one Halley step (cubic convergence) finishes
     for (int it = 0; it < 2; ++it) {
         const double phi = 0.5 * std::erfc(-z / std::sqrt(2.0));
-        const double dens = std::exp(-0.5 * z * z) / std::sqrt(2.0 * 3.14159265358979323846);
+        const double dens = std::exp(-0.5 * z * z) / std::sqrt(2.0 * units::pi);
         if (dens > 0.0) z -= (phi - p) / dens;
     }
     double x;

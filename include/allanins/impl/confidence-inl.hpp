@@ -157,7 +157,7 @@ namespace detail {
 ALLANINS_INLINE int noise_id_rn(double mvar, double ovar, std::int64_t m) {
     const double md = static_cast<double>(m);
     const double rn = mvar / ovar;
-    const double pi = 3.14159265358979323846;
+    const double pi = units::pi;
     const double r_white = 1.0 / md;
     const double r_flicker = (3.0 * std::log(256.0 / 27.0) / (8.0 * pi * pi)) /
                              ((1.038 + 3.0 * std::log(pi * md)) / (4.0 * pi * pi));

@@ -33,9 +33,9 @@ Unresolved terms are their 95 % upper bounds, marked.
 """
 from __future__ import annotations
 
-import math
 from typing import Dict, List
 
+from .. import units
 from ._common import Values, header, num
 
 __all__ = ["FILENAMES", "DEFAULT_CORRELATION_TIME", "render", "gnss_ins_sim_numbers"]
@@ -45,7 +45,6 @@ FILENAMES = ("gnss_ins_sim_errors.py",)
 #: the correlation time of gnss-ins-sim's built-in IMU models (gnss_ins_sim/sim/imu_model.py), s
 DEFAULT_CORRELATION_TIME = 100.0
 
-_DEG = 180.0 / math.pi
 
 
 def gnss_ins_sim_numbers(v: Values, sensor: str) -> Dict[str, object]:
@@ -58,10 +57,10 @@ def gnss_ins_sim_numbers(v: Values, sensor: str) -> Dict[str, object]:
     if not n_ok:
         notes.append(f"{len(v.channels[sensor])} {sensor} channels: the combined value on all axes")
     if sensor == "gyro":
-        white = [x * _DEG * 60.0 for x in n_axes]             # rad/sqrt(s) -> deg/sqrt(h)
-        to_b = _DEG * 3600.0                                   # rad/s -> deg/h
+        white = [x / units.DEG_PER_SQRT_H for x in n_axes]    # rad/sqrt(s) -> deg/sqrt(h)
+        to_b = 1.0 / units.DEG_PER_H                           # rad/s -> deg/h
     else:
-        white = [x * 60.0 for x in n_axes]                    # m/s/sqrt(s) -> m/s/sqrt(h)
+        white = [x / units.M_PER_S_PER_SQRT_H for x in n_axes]  # m/s/sqrt(s) -> m/s/sqrt(h)
         to_b = 1.0
     gm_axes = v.gauss_markov_axes.get(sensor)
     if gm_axes is not None and all(p is not None for p in gm_axes) and len(gm_axes) == 3:
