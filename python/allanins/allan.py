@@ -8,6 +8,12 @@ The call shape follows allantools, so that switching is a change of import::
 Data are a 1-D array (one channel) or an N x C array (one column per channel: for example three gyros
 and three accelerometers). A C-contiguous float64 or float32 array is read in place, without a copy;
 any other array (Fortran order, strided, integer) is converted first and gives the same answer.
+
+One difference from allantools matters when porting: **allantools reads data as phase by default**
+(``data_type="phase"``), **allanins as rate** (``data_type="rate"``, allantools' ``"freq"``), because
+gyro and accelerometer outputs are rates. The same call on the same array therefore gives different
+numbers. Where code unpacks a result as allantools' tuple (``taus, dev, err, n = r``) and did not name
+``data_type``, allanins warns (:class:`DataTypeWarning`); naming it, either way, silences the warning.
 """
 from __future__ import annotations
 
@@ -15,11 +21,20 @@ from dataclasses import dataclass, field
 from numbers import Integral, Real
 from typing import Iterator, Optional, Union
 
+import warnings
+
 import numpy as np
 
 from . import _core
+from ._text import shown
 
-__all__ = ["AllanResult", "oadev", "adev", "mdev", "tdev", "hdev", "ohdev", "deviation", "deviation_in_place"]
+__all__ = ["AllanResult", "DataTypeWarning", "oadev", "adev", "mdev", "tdev", "hdev", "ohdev", "deviation",
+           "deviation_in_place"]
+
+
+class DataTypeWarning(UserWarning):
+    """A result computed with the default ``data_type="rate"`` was unpacked as allantools' tuple, whose
+    default is ``data_type="phase"``: name ``data_type`` in the call to silence it."""
 
 _DATA_TYPES = {"rate": "rate", "freq": "rate", "frequency": "rate", "increment": "increment", "phase": "phase"}
 _GRIDS = ("octave", "decade", "all")
@@ -69,6 +84,7 @@ class AllanResult:
     alpha: Optional[np.ndarray] = None
     confidence: Optional[float] = None
     extra: dict = field(default_factory=dict, repr=False)
+    data_type_given: bool = field(default=True, repr=False)  #: False when the call left data_type to its default
 
     @property
     def err(self) -> np.ndarray:
@@ -76,7 +92,13 @@ class AllanResult:
         return self.dev / np.sqrt(self.n)
 
     def __iter__(self) -> Iterator[np.ndarray]:
-        """Unpack as allantools' tuple: ``taus, dev, err, n = result``."""
+        """Unpack as allantools' tuple: ``taus, dev, err, n = result``. Warns (:class:`DataTypeWarning`)
+        when the call left ``data_type`` to its default, which differs from allantools'."""
+        if not self.data_type_given:
+            warnings.warn("these samples were read as rates (data_type='rate', allanins' default); allantools' "
+                          "default is data_type='phase', so the same call there gives other numbers. Name "
+                          "data_type in the call ('rate' / 'freq', 'increment' or 'phase') to silence this.",
+                          DataTypeWarning, stacklevel=2)
         return iter((self.taus, self.dev, self.err, self.n))
 
 
@@ -106,7 +128,7 @@ def _as_data(data) -> tuple[np.ndarray, bool]:
 def _grid_args(taus) -> tuple[str, int, list]:
     if isinstance(taus, str):
         if taus not in _GRIDS:
-            raise ValueError(f"taus must be 'octave', 'decade', 'all', points per decade or an array of tau (s), got {taus!r}")
+            raise ValueError(f"taus must be 'octave', 'decade', 'all', points per decade or an array of tau (s), got {shown(taus)}")
         return taus, 0, []
     if isinstance(taus, bool):
         raise TypeError("taus must be 'octave', 'decade', 'all', an int (points per decade) or an array of tau (s)")
@@ -118,14 +140,15 @@ def _grid_args(taus) -> tuple[str, int, list]:
     return "list", 0, t.tolist()
 
 
-def deviation(statistic: str, data, rate: float = 1.0, data_type: str = "rate",
+def deviation(statistic: str, data, rate: float = 1.0, data_type: Optional[str] = None,
               taus: Union[str, int, np.ndarray] = "octave", confidence: Optional[float] = 0.683) -> AllanResult:
     """Evaluate one statistic; see :func:`oadev` for the parameters."""
+    given = data_type is not None
+    if not given:
+        data_type = "rate"
     if confidence is not None and (not isinstance(confidence, Real) or isinstance(confidence, bool)
                                    or not 0.0 < confidence < 1.0):
-        number = isinstance(confidence, Real) and not isinstance(confidence, bool)
-        shown = float(confidence) if number else confidence  # 1.5, not np.float64(1.5)
-        raise ValueError(f"confidence must be a level in (0, 1) or None, got {shown!r}")
+        raise ValueError(f"confidence must be a level in (0, 1) or None, got {shown(confidence)}")
     if not isinstance(rate, Real) or isinstance(rate, bool):
         raise TypeError(f"rate must be a number (Hz), got {type(rate).__name__}")
     if data_type not in _DATA_TYPES:
@@ -146,7 +169,7 @@ def deviation(statistic: str, data, rate: float = 1.0, data_type: str = "rate",
     if one_d:
         dev, n = dev[:, 0], n[:, 0]
     return AllanResult(statistic=statistic, taus=t, dev=dev, n=n, m=m, rate=float(rate),
-                       data_type=_DATA_TYPES[data_type], n_phase=int(n_phase), **ci)
+                       data_type=_DATA_TYPES[data_type], n_phase=int(n_phase), data_type_given=given, **ci)
 
 
 def deviation_in_place(statistic: str, buffer: np.ndarray, rate: float = 1.0, data_type: str = "rate",
@@ -169,7 +192,7 @@ def deviation_in_place(statistic: str, buffer: np.ndarray, rate: float = 1.0, da
     """
     if confidence is not None and (not isinstance(confidence, Real) or isinstance(confidence, bool)
                                    or not 0.0 < confidence < 1.0):
-        raise ValueError(f"confidence must be a level in (0, 1) or None, got {confidence!r}")
+        raise ValueError(f"confidence must be a level in (0, 1) or None, got {shown(confidence)}")
     if not isinstance(rate, Real) or isinstance(rate, bool):
         raise TypeError(f"rate must be a number (Hz), got {type(rate).__name__}")
     if data_type not in _DATA_TYPES:
@@ -197,8 +220,9 @@ _PARAMS = """
         per tick (angle in deg or rad, velocity in m/s), or phase (integrated angle, velocity, time).
     rate : float
         Sample rate, Hz (tau0 = 1 / rate s). Must be positive and finite.
-    data_type : {"rate", "increment", "phase"}
-        What the samples are; ``"freq"`` is accepted as allantools' name for ``"rate"``.
+    data_type : {"rate", "increment", "phase"}, optional
+        What the samples are (default ``"rate"``); ``"freq"`` is accepted as allantools' name for
+        ``"rate"``. allantools' default is ``"phase"``: see the module's note.
     taus : {"octave", "decade", "all"} or int or array_like
         Tau grid: octave m = 1, 2, 4, ... (default); decade m = 1, 2, 4, 10, 20, 40, ...; all m; an int P
         for P log-spaced points per decade; or an array of tau in seconds, each rounded to the nearest
@@ -225,7 +249,7 @@ _PARAMS = """
 
 
 def _make(stat: str, title: str, ref: str, unit_note: str = ""):
-    def f(data, rate: float = 1.0, data_type: str = "rate", taus="octave",
+    def f(data, rate: float = 1.0, data_type: Optional[str] = None, taus="octave",
           confidence: Optional[float] = 0.683) -> AllanResult:
         return deviation(stat, data, rate=rate, data_type=data_type, taus=taus, confidence=confidence)
 

@@ -29,6 +29,7 @@ from typing import Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from . import units
+from ._text import shown
 from ._core import __version__
 from .progress import Progress
 
@@ -545,7 +546,7 @@ def analyze(source, *, rate: Optional[float] = None, gyro=None, accel=None, time
     if gaps not in _GAP_POLICIES:
         raise UserError(f"gaps must be one of {', '.join(_GAP_POLICIES)}, got {gaps!r}")
     if isinstance(simulate, bool) or not isinstance(simulate, (int, np.integer)) or simulate < 0:
-        raise UserError(f"simulate must be a whole number of records >= 0, got {simulate!r}")
+        raise UserError(f"simulate must be a whole number of records >= 0, got {shown(simulate)}")
     file = None
     if isinstance(source, (str, os.PathLike)):
         path = os.fspath(source)

@@ -39,6 +39,7 @@ from typing import Dict, Iterable, List, NamedTuple, Optional, Sequence, Union
 import numpy as np
 
 from . import _core, units
+from ._text import shown
 
 __all__ = [
     "Trajectory", "PaperTrajectory", "LevelFlightTrajectory", "CoordinatedTurnTrajectory", "SampledTrajectory",
@@ -134,7 +135,7 @@ def model_options(model: str = "article", vertical: str = "free", earth_rate: bo
     if baro_gains is not None:
         g = np.asarray(baro_gains, dtype=float)
         if g.shape != (3,) or not np.all(np.isfinite(g)) or np.any(g <= 0):
-            raise ValueError(f"baro_gains must be 3 finite numbers > 0 (k1 1/s, k2 1/s^2, k3 1/s^3), got {baro_gains!r}")
+            raise ValueError(f"baro_gains must be 3 finite numbers > 0 (k1 1/s, k2 1/s^2, k3 1/s^3), got {shown(baro_gains)}")
         kw = dict(baro_k1=float(g[0]), baro_k2=float(g[1]), baro_k3=float(g[2]))
     return _core.ModelOptions(model=model, vertical=vertical, earth_rate=bool(earth_rate), **kw)
 
@@ -389,7 +390,7 @@ def _fit_channel_map(sensors: Sequence[Optional[str]], channels) -> Dict[str, Li
         for sensor in ("accel", "gyro"):
             idx = list(channels.get(sensor, [-1, -1, -1]))
             if len(idx) != 3 or not all(isinstance(i, numbers.Integral) and not isinstance(i, bool) for i in idx):
-                raise TypeError(f"channels[{sensor!r}] must be 3 channel indices (x, y, z; -1: none), got {idx!r}")
+                raise TypeError(f"channels[{sensor!r}] must be 3 channel indices (x, y, z; -1: none), got {shown(idx)}")
             out[sensor] = [int(i) for i in idx]
         return out
     out = {}
@@ -667,7 +668,7 @@ def propagate(trajectory, sensor, t_end: float = 600.0, dt: float = 0.01, mode: 
     dt = _check_real(dt, "dt", positive=True)
     mode = _check_mode(mode)
     if isinstance(stride, bool) or not isinstance(stride, numbers.Integral) or stride < 1:
-        raise ValueError(f"stride must be an integer >= 1, got {stride!r}")
+        raise ValueError(f"stride must be an integer >= 1, got {shown(stride)}")
     opts = _resolve_model(trajectory, model, vertical, earth_rate, baro_gains)
     gm = _gauss_markov_arrays(gauss_markov)
     if mode == "envelope" and (np.any(gm["accel_gm_sigma"] != 0) or np.any(gm["gyro_gm_sigma"] != 0)):
@@ -842,7 +843,7 @@ def monte_carlo(trajectory, sensor, runs: int = 1000, times: Union[float, Sequen
     if isinstance(runs, bool) or not isinstance(runs, numbers.Integral):
         raise TypeError(f"runs must be an integer, got {type(runs).__name__}")
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+        raise ValueError(f"seed must be a non-negative integer, got {shown(seed)}")
     t_end = float(ts.max()) if t_end is None else _check_real(t_end, "t_end", positive=True)
     opts = _resolve_model(trajectory, model, vertical, earth_rate, baro_gains)
     mean, sigma, final = _core.monte_carlo(trajectory, sensor, t_end, _check_real(dt, "dt", positive=True),
@@ -922,8 +923,8 @@ def _gauss_markov_arrays(gauss_markov) -> Dict[str, np.ndarray]:
             raise ValueError(f"gauss_markov: unknown key {key!r}; known: accel_sigma, accel_tau, gyro_sigma, gyro_tau")
         a = _axes3(value, f"gauss_markov[{key!r}]", 1.0)
         if key.endswith("tau") and np.any(a <= 0):
-            raise ValueError(f"gauss_markov[{key!r}] must be > 0 s, got {value!r}")
+            raise ValueError(f"gauss_markov[{key!r}] must be > 0 s, got {shown(value)}")
         if key.endswith("sigma") and np.any(a < 0):
-            raise ValueError(f"gauss_markov[{key!r}] must be >= 0, got {value!r}")
+            raise ValueError(f"gauss_markov[{key!r}] must be >= 0, got {shown(value)}")
         gm[key.replace("_", "_gm_", 1)] = a
     return gm

@@ -29,6 +29,8 @@ from numbers import Real
 
 import numpy as np
 
+from ._text import shown
+
 __all__ = ["bias_instability_precision", "bias_instability_record_length"]
 
 # bins summed one by one; beyond, geometric groups of bins (the shares are smooth in log f)
@@ -41,7 +43,7 @@ def _positive(name: str, value, allow_zero: bool = False) -> float:
         raise TypeError(f"{name} must be a number, got {type(value).__name__}")
     v = float(value)
     if not np.isfinite(v) or v < 0.0 or (v == 0.0 and not allow_zero):
-        raise ValueError(f"{name} must be {'non-negative' if allow_zero else 'positive'} and finite, got {v!r}")
+        raise ValueError(f"{name} must be {'non-negative' if allow_zero else 'positive'} and finite, got {shown(v)}")
     return v
 
 
@@ -129,7 +131,7 @@ def bias_instability_record_length(N: float, B: float, *, rate: float, precision
     N, B, K, rate = _coefficients(N, B, K, rate)
     precision = _positive("precision", precision)
     if precision >= 1.0:
-        raise ValueError(f"precision is a relative standard deviation below 1, got {precision!r}")
+        raise ValueError(f"precision is a relative standard deviation below 1, got {shown(precision)}")
     lo = 4.0 / rate  # at least 2 bins
     hi = lo
     limit = 1e10  # s, about 300 years

@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _core
+from ._text import shown
 
 __all__ = [
     "synthesize", "power_law_noise", "psd", "PsdResult", "psd_model",
@@ -48,7 +49,7 @@ def _coefficient(name: str, value) -> np.ndarray:
     try:
         a = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a number or a sequence of numbers, got {value!r}") from None
+        raise TypeError(f"{name} must be a number or a sequence of numbers, got {shown(value)}") from None
     if a.ndim > 1:
         raise ValueError(f"{name} must be a scalar or one value per channel (1-D), got shape {a.shape}")
     if a.ndim == 1 and a.size == 0:
@@ -109,9 +110,9 @@ def synthesize(n: int, rate: float, *, Q: ArrayLike = 0.0, N: ArrayLike = 0.0, B
     released while the record is made.
     """
     if isinstance(n, bool) or not isinstance(n, Integral):
-        raise TypeError(f"n must be an integer number of samples, got {n!r}")
+        raise TypeError(f"n must be an integer number of samples, got {shown(n)}")
     if isinstance(rate, bool) or not isinstance(rate, Real):
-        raise TypeError(f"rate must be a number (Hz), got {rate!r}")
+        raise TypeError(f"rate must be a number (Hz), got {shown(rate)}")
     if not isinstance(data_type, str):
         raise TypeError(f"data_type must be 'rate' or 'increment', got {data_type!r}")
     if data_type not in _SYNTH_DATA_TYPES:
@@ -133,7 +134,7 @@ def _seed(seed) -> int:
     if seed is None:
         return secrets.randbits(64)
     if isinstance(seed, bool) or not isinstance(seed, Integral):
-        raise TypeError(f"seed must be an integer or None, got {seed!r}")
+        raise TypeError(f"seed must be an integer or None, got {shown(seed)}")
     if not 0 <= int(seed) < 2**64:
         raise ValueError(f"seed must be in [0, 2**64), got {seed}")
     return int(seed)
@@ -174,9 +175,9 @@ def power_law_noise(n: int, alpha: float, *, channels: int = 1, seed: Optional[i
     """
     for name, v in (("n", n), ("channels", channels)):
         if isinstance(v, bool) or not isinstance(v, Integral):
-            raise TypeError(f"{name} must be an integer, got {v!r}")
+            raise TypeError(f"{name} must be an integer, got {shown(v)}")
     if isinstance(alpha, bool) or not isinstance(alpha, Real):
-        raise TypeError(f"alpha must be a number, got {alpha!r}")
+        raise TypeError(f"alpha must be a number, got {shown(alpha)}")
     return _core.power_law_noise(int(n), float(alpha), int(channels), _seed(seed))
 
 
@@ -247,15 +248,15 @@ def psd(data: ArrayLike, rate: float, *, segment_length: Optional[int] = None, o
         a bad rate, segment length or overlap, unknown detrend.
     """
     if isinstance(rate, bool) or not isinstance(rate, Real):
-        raise TypeError(f"rate must be a number (Hz), got {rate!r}")
+        raise TypeError(f"rate must be a number (Hz), got {shown(rate)}")
     if segment_length is None:
         segment_length = 0
     elif isinstance(segment_length, bool) or not isinstance(segment_length, Integral):
-        raise TypeError(f"segment_length must be an integer or None, got {segment_length!r}")
+        raise TypeError(f"segment_length must be an integer or None, got {shown(segment_length)}")
     elif segment_length < 2:
         raise ValueError(f"segment_length must be >= 2, got {segment_length}")
     if isinstance(overlap, bool) or not isinstance(overlap, Real):
-        raise TypeError(f"overlap must be a number in [0, 1), got {overlap!r}")
+        raise TypeError(f"overlap must be a number in [0, 1), got {shown(overlap)}")
     if not isinstance(detrend, str):
         raise TypeError(f"detrend must be 'mean', 'linear' or 'none', got {detrend!r}")
     if detrend not in _DETRENDS:

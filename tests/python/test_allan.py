@@ -62,10 +62,26 @@ def test_agrees_with_allantools(stat, taus):
 
 
 def test_tuple_unpacking_like_allantools():
-    r = allanins.oadev(nbs1000(), rate=1.0)
+    r = allanins.oadev(nbs1000(), rate=1.0, data_type="freq")
     taus, dev, err, n = r
     np.testing.assert_array_equal(taus, r.taus)
     np.testing.assert_allclose(err, dev / np.sqrt(n))
+
+
+def test_allantools_style_unpacking_warns_when_data_type_was_left_to_its_default():
+    # allantools' default is phase, allanins' rate: code ported by a change of import would silently
+    # compute something else, so the allantools idiom warns unless the call named data_type
+    y = nbs1000()
+    r = allanins.oadev(y, rate=1.0)
+    assert r.data_type == "rate" and not r.data_type_given
+    with pytest.warns(allanins.allan.DataTypeWarning, match="allantools' default is data_type='phase'"):
+        taus, dev, err, n = r
+    for dt in ("rate", "freq", "phase", "increment"):
+        named = allanins.oadev(y, rate=1.0, data_type=dt)
+        assert named.data_type_given
+        taus, dev, err, n = named  # no warning (warnings are errors in this suite)
+    # the attribute access that allanins' own code uses never warns
+    assert r.taus.size and r.dev.size
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
