@@ -15,6 +15,7 @@
 #include "allanins/noise_model.hpp"
 #include "allanins/propagator.hpp"
 #include "allanins/rk4.hpp"
+#include "allanins/segments.hpp"
 #include "allanins/sensor_errors_from_fit.hpp"
 #include "allanins/tau_grid.hpp"
 #include "allanins/trajectory.hpp"

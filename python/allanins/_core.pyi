@@ -8,9 +8,103 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['B_from_psd', 'CoordinatedTurnTrajectory', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'unit_constants', 'welch_psd']
+__all__: list[str] = ['AllanResult', 'B_from_psd', 'ConfidenceResult', 'CoordinatedTurnTrajectory', 'DeviationWithConfidence', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SegmentedDeviation', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_segments', 'deviation_segments_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'unit_constants', 'welch_psd']
 class InvalidArgument(ValueError):
     pass
+class AllanResult:
+    """
+    One statistic over a tau grid (C++ allanins::AllanResult); read-only numpy fields.
+    allanins.oadev() and friends wrap it in allanins.allan.AllanResult.
+    """
+    @property
+    def dev(self) -> numpy.ndarray:
+        """
+        deviations (M, C), in the units of the rate input (tdev: of its integral)
+        """
+    @property
+    def m(self) -> numpy.ndarray:
+        """
+        averaging factors (M,), int64
+        """
+    @property
+    def n(self) -> numpy.ndarray:
+        """
+        terms of each point (M, C), int64
+        """
+    @property
+    def n_phase(self) -> int:
+        """
+        phase points per channel
+        """
+    @property
+    def statistic(self) -> str:
+        """
+        'oadev', 'adev', 'mdev', 'tdev', 'hdev' or 'ohdev'
+        """
+    @property
+    def tau0(self) -> float:
+        """
+        sample period, s
+        """
+    @property
+    def taus(self) -> numpy.ndarray:
+        """
+        averaging times (M,), s
+        """
+class ConfidenceResult:
+    """
+    Confidence intervals of one AllanResult (C++ allanins::ConfidenceResult).
+    """
+    @property
+    def alpha(self) -> numpy.ndarray:
+        """
+        noise type used at each point (M, C), int32 (S_y ~ f^alpha)
+        """
+    @property
+    def confidence(self) -> float:
+        """
+        two-sided confidence level
+        """
+    @property
+    def dev_hi(self) -> numpy.ndarray:
+        """
+        upper bounds (M, C)
+        """
+    @property
+    def dev_lo(self) -> numpy.ndarray:
+        """
+        lower bounds (M, C)
+        """
+    @property
+    def edf(self) -> numpy.ndarray:
+        """
+        equivalent degrees of freedom (M, C)
+        """
+class DeviationWithConfidence:
+    """
+    A statistic and its intervals.
+    """
+    @property
+    def confidence(self) -> ConfidenceResult:
+        ...
+    @property
+    def result(self) -> AllanResult:
+        ...
+class SegmentedDeviation:
+    """
+    A statistic of a record with gaps, its intervals, and the segments used (C++ allanins::SegmentedDeviation).
+    """
+    @property
+    def confidence(self) -> ConfidenceResult:
+        ...
+    @property
+    def result(self) -> AllanResult:
+        ...
+    @property
+    def segments(self) -> list[tuple[int, int]]:
+        """
+        the (begin, end) sample ranges used, in order
+        """
 class ScaleFactorInput:
     """
     What the accelerometer scale-factor error multiplies.
@@ -479,37 +573,37 @@ def compiled_for() -> str:
     (simd_level()).
     """
 @typing.overload
-def confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+def confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], cl: typing.SupportsFloat | typing.SupportsIndex) -> ConfidenceResult:
     """
     confidence(statistic, data, rate, data_type, m, dev, cl) -> (edf, dev_lo, dev_hi, alpha)
     
     Low-level entry point; use the confidence= keyword of allanins.oadev() and friends.
     """
 @typing.overload
-def confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+def confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], cl: typing.SupportsFloat | typing.SupportsIndex) -> ConfidenceResult:
     """
     confidence(statistic, data, rate, data_type, m, dev, cl) -> (edf, dev_lo, dev_hi, alpha)
     
     Low-level entry point; use the confidence= keyword of allanins.oadev() and friends.
     """
 @typing.overload
-def deviation(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> tuple:
+def deviation(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> AllanResult:
     """
-    deviation(statistic, data, rate, data_type, grid, points, taus) -> (taus, m, dev, n, tau0, n_phase)
+    deviation(statistic, data, rate, data_type, grid, points, taus) -> AllanResult
     
     Low-level entry point; use allanins.oadev() and friends. data is a C-ordered N x C array.
     """
 @typing.overload
-def deviation(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> tuple:
+def deviation(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> AllanResult:
     """
-    deviation(statistic, data, rate, data_type, grid, points, taus) -> (taus, m, dev, n, tau0, n_phase)
+    deviation(statistic, data, rate, data_type, grid, points, taus) -> AllanResult
     
     Low-level entry point; use allanins.oadev() and friends. data is a C-ordered N x C array.
     """
-def deviation_in_place(statistic: str, buffer: numpy.ndarray, rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex | None = None) -> tuple:
+def deviation_in_place(statistic: str, buffer: numpy.ndarray, rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex | None = None) -> typing.Any:
     """
     deviation_in_place(statistic, buffer, rate, data_type, grid, points, taus, cl=None)
-        -> (taus, m, dev, n, tau0, n_phase[, edf, dev_lo, dev_hi, alpha])
+        -> AllanResult, or DeviationWithConfidence with cl
     
     One channel from a writable 1-D float64 buffer of n + 1 elements: element 0 is scratch, elements
     1..n the samples. The buffer is integrated in place into the phase record and so consumed; no copy
@@ -517,18 +611,41 @@ def deviation_in_place(statistic: str, buffer: numpy.ndarray, rate: typing.Suppo
     allanins.allan.deviation_in_place().
     """
 @typing.overload
-def deviation_with_confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+def deviation_segments(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex, segments: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]], min_length: typing.SupportsInt | typing.SupportsIndex) -> SegmentedDeviation:
+    """
+    deviation_segments(statistic, data, rate, data_type, grid, points, taus, cl, segments, min_length)
+        -> SegmentedDeviation
+    
+    A record with gaps: each contiguous (begin, end) range of samples on its own, combined per tau
+    (C++ allanins::deviation_segments, segments.hpp). Use allanins.io.oadev_segments().
+    """
+@typing.overload
+def deviation_segments(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex, segments: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]], min_length: typing.SupportsInt | typing.SupportsIndex) -> SegmentedDeviation:
+    """
+    deviation_segments(statistic, data, rate, data_type, grid, points, taus, cl, segments, min_length)
+        -> SegmentedDeviation
+    
+    A record with gaps: each contiguous (begin, end) range of samples on its own, combined per tau
+    (C++ allanins::deviation_segments, segments.hpp). Use allanins.io.oadev_segments().
+    """
+def deviation_segments_in_place(statistic: str, buffer: numpy.ndarray, rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex, segments: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]], min_length: typing.SupportsInt | typing.SupportsIndex) -> SegmentedDeviation:
+    """
+    deviation_segments() of one channel in a buffer of n + 1 elements (as deviation_in_place), which it
+    consumes: each segment [a, b) is integrated in place in buffer[a .. b], in order.
+    """
+@typing.overload
+def deviation_with_confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex) -> DeviationWithConfidence:
     """
     deviation_with_confidence(statistic, data, rate, data_type, grid, points, taus, cl)
-        -> (taus, m, dev, n, tau0, n_phase, edf, dev_lo, dev_hi, alpha)
+        -> DeviationWithConfidence
     
     deviation() and confidence() in one pass over the data; use allanins.oadev() and friends.
     """
 @typing.overload
-def deviation_with_confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+def deviation_with_confidence(statistic: str, data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, data_type: str, grid: str, points: typing.SupportsInt | typing.SupportsIndex, taus: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], cl: typing.SupportsFloat | typing.SupportsIndex) -> DeviationWithConfidence:
     """
     deviation_with_confidence(statistic, data, rate, data_type, grid, points, taus, cl)
-        -> (taus, m, dev, n, tau0, n_phase, edf, dev_lo, dev_hi, alpha)
+        -> DeviationWithConfidence
     
     deviation() and confidence() in one pass over the data; use allanins.oadev() and friends.
     """

@@ -29,7 +29,7 @@ from . import _core
 from ._text import shown
 
 __all__ = ["AllanResult", "DataTypeWarning", "oadev", "adev", "mdev", "tdev", "hdev", "ohdev", "deviation",
-           "deviation_in_place"]
+           "deviation_in_place", "from_core"]
 
 
 class DataTypeWarning(UserWarning):
@@ -155,21 +155,29 @@ def deviation(statistic: str, data, rate: float = 1.0, data_type: Optional[str] 
         raise ValueError(f"data_type must be 'rate', 'increment' or 'phase', got {data_type!r}")
     arr, one_d = _as_data(data)
     grid, points, tau_list = _grid_args(taus)
-    ci = {}
     if confidence is None:
-        t, m, dev, n, _tau0, n_phase = _core.deviation(statistic, arr, float(rate), _DATA_TYPES[data_type], grid,
-                                                       points, tau_list)
+        out = _core.deviation(statistic, arr, float(rate), _DATA_TYPES[data_type], grid, points, tau_list)
+        r = from_core(out, None, rate, data_type, one_d)
     else:  # one conversion to phase per channel serves the statistic and the noise identification
-        t, m, dev, n, _tau0, n_phase, edf, lo, hi, alpha = _core.deviation_with_confidence(
-            statistic, arr, float(rate), _DATA_TYPES[data_type], grid, points, tau_list, float(confidence))
-        ci = dict(edf=edf, dev_lo=lo, dev_hi=hi, alpha=alpha, confidence=float(confidence))
-    m = np.asarray(m, dtype=np.int64)
-    if ci and one_d:
-        ci.update(edf=edf[:, 0], dev_lo=lo[:, 0], dev_hi=hi[:, 0], alpha=alpha[:, 0])
-    if one_d:
-        dev, n = dev[:, 0], n[:, 0]
-    return AllanResult(statistic=statistic, taus=t, dev=dev, n=n, m=m, rate=float(rate),
-                       data_type=_DATA_TYPES[data_type], n_phase=int(n_phase), data_type_given=given, **ci)
+        out = _core.deviation_with_confidence(statistic, arr, float(rate), _DATA_TYPES[data_type], grid, points,
+                                              tau_list, float(confidence))
+        r = from_core(out.result, out.confidence, rate, data_type, one_d)
+    r.data_type_given = given
+    return r
+
+
+def from_core(result: "_core.AllanResult", confidence: "Optional[_core.ConfidenceResult]", rate: float,
+              data_type: str, one_d: bool) -> AllanResult:
+    """An :class:`AllanResult` from the compiled core's result objects (their read-only numpy fields,
+    viewed without a copy); ``one_d`` keeps the single channel of a 1-D input as 1-D arrays."""
+    pick = (lambda a: a[:, 0]) if one_d else (lambda a: a)
+    ci = {}
+    if confidence is not None:
+        ci = dict(edf=pick(confidence.edf), dev_lo=pick(confidence.dev_lo), dev_hi=pick(confidence.dev_hi),
+                  alpha=pick(confidence.alpha), confidence=float(confidence.confidence))
+    return AllanResult(statistic=result.statistic, taus=result.taus, dev=pick(result.dev), n=pick(result.n),
+                       m=result.m, rate=float(rate), data_type=_DATA_TYPES[data_type], n_phase=int(result.n_phase),
+                       **ci)
 
 
 def deviation_in_place(statistic: str, buffer: np.ndarray, rate: float = 1.0, data_type: str = "rate",
@@ -203,13 +211,9 @@ def deviation_in_place(statistic: str, buffer: np.ndarray, rate: float = 1.0, da
     grid, points, tau_list = _grid_args(taus)
     out = _core.deviation_in_place(statistic, buffer, float(rate), _DATA_TYPES[data_type], grid, points, tau_list,
                                    None if confidence is None else float(confidence))
-    t, m, dev, n, _tau0, n_phase = out[:6]
-    ci = {}
-    if confidence is not None:
-        edf, lo, hi, alpha = out[6:]
-        ci = dict(edf=edf[:, 0], dev_lo=lo[:, 0], dev_hi=hi[:, 0], alpha=alpha[:, 0], confidence=float(confidence))
-    return AllanResult(statistic=statistic, taus=t, dev=dev[:, 0], n=n[:, 0], m=np.asarray(m, dtype=np.int64),
-                       rate=float(rate), data_type=_DATA_TYPES[data_type], n_phase=int(n_phase), **ci)
+    if confidence is None:
+        return from_core(out, None, rate, data_type, True)
+    return from_core(out.result, out.confidence, rate, data_type, True)
 
 
 _PARAMS = """

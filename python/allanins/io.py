@@ -26,7 +26,7 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import units
+from . import _core, units
 
 __all__ = ["ImuRecord", "ChannelRecord", "Timing", "parse_unit", "unit_to_si", "read_csv", "csv_to_npy", "open_channels",
            "oadev_segments_in_place",
@@ -1646,26 +1646,43 @@ def contiguous_segments(timing: Timing) -> List[Tuple[int, int]]:
 def oadev_segments(data: np.ndarray, segments: Sequence[Tuple[int, int]], rate: float, data_type: str,
                    confidence: float = 0.683, min_length: int = 16):
     """Overlapping Allan deviation of a record with gaps: each contiguous segment on the octave grid,
-    combined per tau.
+    combined per tau (the compiled core's ``allanins::deviation_segments``, segments.hpp).
 
     The combined Allan variance at averaging factor m is the term-weighted mean of the segments'
     variances, sum_i n_i s_i^2 / sum_i n_i: exactly the overlapping estimator with the differences that
     would straddle a gap left out. The segments are independent, so their equivalent degrees of freedom
-    add; the chi-squared intervals are recomputed from the summed EDF. Segments shorter than
-    ``min_length`` samples are skipped.
+    add; the chi-squared intervals are computed from the summed EDF, and the noise type is that of the
+    segment with the most terms. Segments shorter than ``min_length`` samples are skipped.
 
     Returns
     -------
-    (AllanResult, used) : the combined result (``extra["segments"]`` holds the segments used) and the
-    list of (start, stop) ranges that contributed.
+    (AllanResult, used) : the combined result (1-D for a 1-D ``data``; ``extra["segments"]`` holds the
+    segments used) and the list of (start, stop) ranges that contributed, in order.
     """
-    data = np.asarray(data)
-    if data.ndim == 2 and data.shape[1] > 1:  # one channel at a time: each column read in place when contiguous
-        parts = [oadev_segments(np.ascontiguousarray(data[:, c], dtype=np.float64), segments, rate, data_type,
-                                confidence, min_length) for c in range(data.shape[1])]
-        return stack_channels([p[0] for p in parts]), parts[0][1]
-    return _oadev_segments_one(np.ascontiguousarray(data, dtype=np.float64).reshape(-1, 1), segments, rate,
-                               data_type, confidence, min_length)
+    from .allan import _as_data
+
+    arr, one_d = _as_data(data)
+    if data_type not in ("rate", "increment", "phase"):
+        raise ValueError(f"data_type must be 'rate', 'increment' or 'phase', got {data_type!r}")
+    out = _core.deviation_segments("oadev", arr, float(rate), data_type, "octave", 0, [], float(confidence),
+                                   _ranges(segments), int(min_length))
+    return _segmented(out, rate, data_type, one_d)
+
+
+def _ranges(segments) -> List[Tuple[int, int]]:
+    try:
+        return [(int(a), int(b)) for a, b in segments]
+    except (TypeError, ValueError):
+        raise TypeError("segments must be (start, stop) pairs of sample indices") from None
+
+
+def _segmented(out, rate, data_type, one_d):
+    from .allan import from_core
+
+    r = from_core(out.result, out.confidence, rate, data_type, one_d)
+    used = [tuple(g) for g in out.segments]
+    r.extra["segments"] = used
+    return r, used
 
 
 def oadev_segments_in_place(buffer: np.ndarray, segments: Sequence[Tuple[int, int]], rate: float, data_type: str,
@@ -1674,23 +1691,11 @@ def oadev_segments_in_place(buffer: np.ndarray, segments: Sequence[Tuple[int, in
     ``buffer[1:]`` the samples), which it consumes: each segment [a, b) is integrated in place in
     ``buffer[a:b + 1]``, whose first element, sample a - 1, belongs to the segment before (already done).
     The same results as ``oadev_segments(buffer[1:], ...)`` without a copy of the channel."""
-    from .allan import deviation_in_place
-
     if not isinstance(buffer, np.ndarray) or buffer.ndim != 1:
         raise TypeError("buffer must be a 1-D float64 array of n + 1 elements (element 0 is scratch)")
-    n = buffer.shape[0] - 1
-    order = sorted(segments)
-    for (a0, b0), (a1, _b1) in zip(order, order[1:]):
-        if a1 < b0:
-            raise ValueError(f"the segments ({a0}, {b0}) and ({a1}, {_b1}) overlap")
-    if order and (order[0][0] < 0 or order[-1][1] > n):
-        raise ValueError(f"the segments reach outside the {n} samples")
-
-    def part(a, b):
-        return deviation_in_place("oadev", buffer[a:b + 1], rate=rate, data_type=data_type, taus="octave",
-                                  confidence=confidence)
-
-    return _oadev_segments_one(buffer[1:].reshape(-1, 1), order, rate, data_type, confidence, min_length, part)
+    out = _core.deviation_segments_in_place("oadev", buffer, float(rate), data_type, "octave", 0, [],
+                                            float(confidence), _ranges(segments), int(min_length))
+    return _segmented(out, rate, data_type, True)
 
 
 def stack_channels(results):
@@ -1710,54 +1715,3 @@ def stack_channels(results):
                       data_type=first.data_type, n_phase=first.n_phase, confidence=first.confidence, **out)
     res.extra.update(first.extra)
     return res
-
-
-def _oadev_segments_one(data, segments, rate, data_type, confidence, min_length, part=None):
-    from . import _core
-    from .allan import AllanResult, oadev
-
-    if part is None:
-        def part(a, b):
-            return oadev(data[a:b], rate=rate, data_type=data_type, taus="octave", confidence=confidence)
-
-    used = [(a, b) for a, b in segments if b - a >= min_length]
-    if not used:
-        longest = max((b - a for a, b in segments), default=0)
-        raise ValueError(f"no contiguous segment has {min_length} samples or more (the longest has {longest})")
-    if len(used) == 1:
-        r = part(*used[0])
-        r.extra["segments"] = used
-        return r, used
-    parts = [part(a, b) for a, b in used]  # in order: an in-place part consumes the samples before its segment
-    ms = sorted({int(m) for p in parts for m in p.m})
-    C = data.shape[1]
-    var = np.zeros((len(ms), C))
-    nn = np.zeros((len(ms), C), dtype=np.int64)
-    edf = np.zeros((len(ms), C))
-    alpha = np.zeros((len(ms), C), dtype=np.int64)
-    best_edf = np.full((len(ms), C), -1.0)
-    pos = {m: k for k, m in enumerate(ms)}
-    for p in parts:
-        for j, m in enumerate(p.m):
-            k = pos[int(m)]
-            var[k] += p.n[j] * p.dev[j] ** 2
-            nn[k] += p.n[j]
-            edf[k] += p.edf[j]
-            better = p.edf[j] > best_edf[k]
-            alpha[k] = np.where(better, p.alpha[j], alpha[k])
-            best_edf[k] = np.maximum(best_edf[k], p.edf[j])
-    dev = np.sqrt(var / nn)
-    lo, hi = np.empty_like(dev), np.empty_like(dev)
-    pl, ph = (1.0 + confidence) / 2.0, (1.0 - confidence) / 2.0
-    for k in range(len(ms)):
-        for c in range(C):
-            nu = float(edf[k, c])
-            lo[k, c] = dev[k, c] * math.sqrt(nu / _core.chi2_quantile(pl, nu))
-            hi[k, c] = dev[k, c] * math.sqrt(nu / _core.chi2_quantile(ph, nu))
-    m_arr = np.asarray(ms, dtype=np.int64)
-    n_phase = sum(b - a for a, b in used) + (len(used) if data_type != "phase" else 0)
-    r = AllanResult(statistic="oadev", taus=m_arr / float(rate), dev=dev, n=nn, m=m_arr, rate=float(rate),
-                    data_type=parts[0].data_type, n_phase=int(n_phase), edf=edf, dev_lo=lo, dev_hi=hi, alpha=alpha,
-                    confidence=float(confidence))
-    r.extra["segments"] = used
-    return r, used

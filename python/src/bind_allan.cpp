@@ -7,11 +7,13 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "allanins/allan.hpp"
 #include "allanins/detail/simd.hpp"
 #include "allanins/confidence.hpp"
+#include "allanins/segments.hpp"
 #include "bind_common.hpp"
 
 namespace py = pybind11;
@@ -30,35 +32,42 @@ TauSpec parse_grid(const std::string& kind, int points, const std::vector<double
 }
 
 template <typename Scalar>
-py::tuple run(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate,
-              const std::string& data_type, const std::string& grid, int points, const std::vector<double>& taus) {
-    AllanResult r;
-    {
-        py::gil_scoped_release release;
-        r = deviation(parse_statistic(stat), data, rate, parse_data_type(data_type), parse_grid(grid, points, taus));
-    }
-    return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase);
+AllanResult run(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate,
+                const std::string& data_type, const std::string& grid, int points, const std::vector<double>& taus) {
+    py::gil_scoped_release release;
+    return deviation(parse_statistic(stat), data, rate, parse_data_type(data_type), parse_grid(grid, points, taus));
 }
 
 template <typename Scalar>
-py::tuple run_with_confidence(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate,
-                              const std::string& data_type, const std::string& grid, int points,
-                              const std::vector<double>& taus, double cl) {
-    DeviationWithConfidence out;
-    {
-        py::gil_scoped_release release;
-        out = deviation_with_confidence(parse_statistic(stat), data, rate, parse_data_type(data_type),
-                                        parse_grid(grid, points, taus), cl);
-    }
-    const AllanResult& r = out.result;
-    const ConfidenceResult& ci = out.confidence;
-    return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase, ci.edf, ci.dev_lo, ci.dev_hi, ci.alpha);
+DeviationWithConfidence run_with_confidence(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data,
+                                            double rate, const std::string& data_type, const std::string& grid,
+                                            int points, const std::vector<double>& taus, double cl) {
+    py::gil_scoped_release release;
+    return deviation_with_confidence(parse_statistic(stat), data, rate, parse_data_type(data_type),
+                                     parse_grid(grid, points, taus), cl);
 }
 
-// One channel in a caller's float64 buffer of n + 1 elements (element 0 scratch, then the samples),
-// integrated in place: the buffer is consumed (it holds the phase record afterwards).
-py::tuple run_in_place(const std::string& stat, py::array buffer, double rate, const std::string& data_type,
-                       const std::string& grid, int points, const std::vector<double>& taus, std::optional<double> cl) {
+std::vector<Segment> to_segments(const std::vector<std::pair<std::int64_t, std::int64_t>>& ranges) {
+    std::vector<Segment> out;
+    out.reserve(ranges.size());
+    for (const auto& [a, b] : ranges) out.push_back({a, b});
+    return out;
+}
+
+template <typename Scalar>
+SegmentedDeviation run_segments(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate,
+                                const std::string& data_type, const std::string& grid, int points,
+                                const std::vector<double>& taus, double cl,
+                                const std::vector<std::pair<std::int64_t, std::int64_t>>& segments,
+                                std::int64_t min_length) {
+    py::gil_scoped_release release;
+    return deviation_segments(parse_statistic(stat), data, rate, to_segments(segments), parse_data_type(data_type),
+                              parse_grid(grid, points, taus), cl, min_length);
+}
+
+// A caller's float64 buffer of n + 1 elements (element 0 scratch, then the samples) for the in-place
+// entry points, checked; returns its data pointer and n.
+std::pair<double*, Eigen::Index> checked_buffer(py::array& buffer) {
     const char* shape = " (n + 1 elements: element 0 is scratch, elements 1..n the samples)";
     if (!buffer.dtype().is(py::dtype::of<double>()))
         throw py::type_error("buffer must be a float64 array" + std::string(shape) + ", got dtype " +
@@ -72,8 +81,14 @@ py::tuple run_in_place(const std::string& stat, py::array buffer, double rate, c
         throw py::value_error("buffer is read-only: it is integrated in place, so it must be writable" +
                               std::string(shape));
     if (buffer.size() < 1) throw py::value_error("buffer is empty" + std::string(shape));
-    auto* p = static_cast<double*>(buffer.mutable_data());
-    const Eigen::Index n = static_cast<Eigen::Index>(buffer.size()) - 1;
+    return {static_cast<double*>(buffer.mutable_data()), static_cast<Eigen::Index>(buffer.size()) - 1};
+}
+
+// One channel in a caller's buffer, integrated in place: the buffer is consumed (it holds the phase
+// record afterwards). An AllanResult, or with cl a DeviationWithConfidence.
+py::object run_in_place(const std::string& stat, py::array buffer, double rate, const std::string& data_type,
+                        const std::string& grid, int points, const std::vector<double>& taus, std::optional<double> cl) {
+    const auto [p, n] = checked_buffer(buffer);
     const Statistic s = parse_statistic(stat);
     const DataType type = parse_data_type(data_type);
     const TauSpec spec = parse_grid(grid, points, taus);
@@ -83,23 +98,35 @@ py::tuple run_in_place(const std::string& stat, py::array buffer, double rate, c
             py::gil_scoped_release release;
             r = deviation_in_place(s, p, n, rate, type, spec);
         }
-        return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase);
+        return py::cast(std::move(r));
     }
     DeviationWithConfidence out;
     {
         py::gil_scoped_release release;
         out = deviation_with_confidence_in_place(s, p, n, rate, type, spec, *cl);
     }
-    const AllanResult& r = out.result;
-    const ConfidenceResult& ci = out.confidence;
-    return py::make_tuple(r.taus, r.m, r.dev, r.n, r.tau0, r.n_phase, ci.edf, ci.dev_lo, ci.dev_hi, ci.alpha);
+    return py::cast(std::move(out));
+}
+
+SegmentedDeviation run_segments_in_place(const std::string& stat, py::array buffer, double rate,
+                                         const std::string& data_type, const std::string& grid, int points,
+                                         const std::vector<double>& taus, double cl,
+                                         const std::vector<std::pair<std::int64_t, std::int64_t>>& segments,
+                                         std::int64_t min_length) {
+    const auto [p, n] = checked_buffer(buffer);
+    const Statistic s = parse_statistic(stat);
+    const DataType type = parse_data_type(data_type);
+    const TauSpec spec = parse_grid(grid, points, taus);
+    const std::vector<Segment> segs = to_segments(segments);
+    py::gil_scoped_release release;
+    return deviation_segments_in_place(s, p, n, rate, segs, type, spec, cl, min_length);
 }
 
 }  // namespace
 
 void bind_allan(py::module_& m) {
     const char* doc =
-        "deviation(statistic, data, rate, data_type, grid, points, taus) -> (taus, m, dev, n, tau0, n_phase)\n\n"
+        "deviation(statistic, data, rate, data_type, grid, points, taus) -> AllanResult\n\n"
         "Low-level entry point; use allanins.oadev() and friends. data is a C-ordered N x C array.";
     m.def("deviation", &run<double>, py::arg("statistic"), py::arg("data").noconvert(), py::arg("rate"),
           py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), doc);
@@ -107,7 +134,7 @@ void bind_allan(py::module_& m) {
           py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), doc);
     const char* cdoc =
         "deviation_with_confidence(statistic, data, rate, data_type, grid, points, taus, cl)\n"
-        "    -> (taus, m, dev, n, tau0, n_phase, edf, dev_lo, dev_hi, alpha)\n\n"
+        "    -> DeviationWithConfidence\n\n"
         "deviation() and confidence() in one pass over the data; use allanins.oadev() and friends.";
     m.def("deviation_with_confidence", &run_with_confidence<double>, py::arg("statistic"), py::arg("data").noconvert(),
           py::arg("rate"), py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl"), cdoc);
@@ -116,11 +143,27 @@ void bind_allan(py::module_& m) {
     m.def("deviation_in_place", &run_in_place, py::arg("statistic"), py::arg("buffer"), py::arg("rate"),
           py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl") = py::none(),
           "deviation_in_place(statistic, buffer, rate, data_type, grid, points, taus, cl=None)\n"
-          "    -> (taus, m, dev, n, tau0, n_phase[, edf, dev_lo, dev_hi, alpha])\n\n"
+          "    -> AllanResult, or DeviationWithConfidence with cl\n\n"
           "One channel from a writable 1-D float64 buffer of n + 1 elements: element 0 is scratch, elements\n"
           "1..n the samples. The buffer is integrated in place into the phase record and so consumed; no copy\n"
           "of the channel is made. With cl, the intervals too (as deviation_with_confidence). Use\n"
           "allanins.allan.deviation_in_place().");
+    const char* sdoc =
+        "deviation_segments(statistic, data, rate, data_type, grid, points, taus, cl, segments, min_length)\n"
+        "    -> SegmentedDeviation\n\n"
+        "A record with gaps: each contiguous (begin, end) range of samples on its own, combined per tau\n"
+        "(C++ allanins::deviation_segments, segments.hpp). Use allanins.io.oadev_segments().";
+    m.def("deviation_segments", &run_segments<double>, py::arg("statistic"), py::arg("data").noconvert(),
+          py::arg("rate"), py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl"),
+          py::arg("segments"), py::arg("min_length"), sdoc);
+    m.def("deviation_segments", &run_segments<float>, py::arg("statistic"), py::arg("data").noconvert(),
+          py::arg("rate"), py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl"),
+          py::arg("segments"), py::arg("min_length"), sdoc);
+    m.def("deviation_segments_in_place", &run_segments_in_place, py::arg("statistic"), py::arg("buffer"),
+          py::arg("rate"), py::arg("data_type"), py::arg("grid"), py::arg("points"), py::arg("taus"), py::arg("cl"),
+          py::arg("segments"), py::arg("min_length"),
+          "deviation_segments() of one channel in a buffer of n + 1 elements (as deviation_in_place), which it\n"
+          "consumes: each segment [a, b) is integrated in place in buffer[a .. b], in order.");
     m.def(
         "max_averaging_factor",
         [](const std::string& stat, std::int64_t n_phase) { return max_averaging_factor(parse_statistic(stat), n_phase); },

@@ -31,6 +31,7 @@ inline DataType parse_data_type(const std::string& s) {
     detail::throw_invalid("data_type must be 'rate', 'increment' or 'phase', got '", s, "'");
 }
 
+void bind_results(pybind11::module_& m);
 void bind_allan(pybind11::module_& m);
 void bind_noise(pybind11::module_& m);
 void bind_error_model(pybind11::module_& m);

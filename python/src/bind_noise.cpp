@@ -43,19 +43,15 @@ AllanResult make_result(const std::string& stat, const std::vector<std::int64_t>
 }
 
 template <typename Scalar>
-py::tuple run_confidence(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate,
-                         const std::string& data_type, const std::vector<std::int64_t>& m,
-                         const Eigen::Ref<const Eigen::MatrixXd>& dev, double cl) {
-    ConfidenceResult ci;
-    {
-        py::gil_scoped_release release;
-        ALLANINS_CHECK(std::isfinite(rate) && rate > 0.0, "the sample rate must be positive and finite, got ", rate, " Hz");
-        const DataType t = parse_data_type(data_type);
-        const std::int64_t nx = t == DataType::phase ? data.rows() : data.rows() + 1;
-        const AllanResult r = make_result(stat, m, 1.0 / rate, nx, dev);
-        ci = confidence(r, data, t, cl);
-    }
-    return py::make_tuple(ci.edf, ci.dev_lo, ci.dev_hi, ci.alpha);
+ConfidenceResult run_confidence(const std::string& stat, const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate,
+                                const std::string& data_type, const std::vector<std::int64_t>& m,
+                                const Eigen::Ref<const Eigen::MatrixXd>& dev, double cl) {
+    py::gil_scoped_release release;
+    ALLANINS_CHECK(std::isfinite(rate) && rate > 0.0, "the sample rate must be positive and finite, got ", rate, " Hz");
+    const DataType t = parse_data_type(data_type);
+    const std::int64_t nx = t == DataType::phase ? data.rows() : data.rows() + 1;
+    const AllanResult r = make_result(stat, m, 1.0 / rate, nx, dev);
+    return confidence(r, data, t, cl);
 }
 
 py::dict pack_model(const NoiseModel& m) {

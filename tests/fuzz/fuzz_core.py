@@ -142,7 +142,26 @@ def propagation(fdp):
     _no_nan("propagate", np.asarray(p.x) if hasattr(p, "x") else None)
 
 
-TARGETS = [allan, allan, allan, edf_and_chi2, confidence_direct, fit, propagation]
+def segments(fdp):
+    # a record with gaps: any segments (out of range, overlapping, empty, too short), copy or in place
+    n = fdp.ConsumeIntInRange(0, 400)
+    data = np.array(_floats(fdp, n, fdp.ConsumeBool()))
+    segs = [(fdp.ConsumeIntInRange(-5, n + 5), fdp.ConsumeIntInRange(-5, n + 5))
+            for _ in range(fdp.ConsumeIntInRange(0, 5))]
+    dtype = fdp.PickValueInList(DATA_TYPES[:3])
+    min_length = fdp.ConsumeIntInRange(-1, 40)
+    cl = fdp.PickValueInList([0.683, 0.95, 1.5])
+    if fdp.ConsumeBool():
+        r = _core.deviation_segments("oadev", np.ascontiguousarray(data.reshape(n, 1)), 100.0, dtype, "octave", 0, [],
+                                     cl, segs, min_length)
+    else:
+        buf = np.concatenate([[0.0], data])
+        r = _core.deviation_segments_in_place("oadev", buf, 100.0, dtype, "octave", 0, [], cl, segs, min_length)
+    if np.isfinite(data).all() and np.abs(data).max(initial=0.0) < 1e6:
+        _no_nan("deviation_segments", r.result.dev, r.confidence.dev_lo, r.confidence.dev_hi)
+
+
+TARGETS = [allan, allan, allan, edf_and_chi2, confidence_direct, fit, propagation, segments]
 
 
 def one_input(data: bytes) -> None:

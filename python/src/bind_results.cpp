@@ -1,0 +1,91 @@
+// The result types of the Allan family (allan.hpp, confidence.hpp, segments.hpp) as Python classes with
+// read-only numpy fields. A field is a view of the C++ object's own memory (no copy), kept alive by the
+// object, and not writable: the C++ result is what the numbers are.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <utility>
+#include <vector>
+
+#include "allanins/allan.hpp"
+#include "allanins/confidence.hpp"
+#include "allanins/segments.hpp"
+#include "bind_common.hpp"
+
+namespace py = pybind11;
+
+namespace allanins::python {
+namespace {
+
+py::array frozen(py::array a) {
+    a.attr("setflags")(py::arg("write") = false);
+    return a;
+}
+
+/// A read-only numpy view of a column-major Eigen matrix (M x C) or vector (M) owned by @p owner.
+template <typename Derived>
+py::array view(const Eigen::PlainObjectBase<Derived>& x, py::handle owner) {
+    using S = typename Derived::Scalar;
+    const auto sz = static_cast<py::ssize_t>(sizeof(S));
+    if constexpr (Derived::ColsAtCompileTime == 1)
+        return frozen(py::array(py::dtype::of<S>(), {static_cast<py::ssize_t>(x.rows())}, {sz}, x.data(), owner));
+    else
+        return frozen(py::array(py::dtype::of<S>(), {static_cast<py::ssize_t>(x.rows()), static_cast<py::ssize_t>(x.cols())},
+                                {sz, sz * static_cast<py::ssize_t>(x.rows())}, x.data(), owner));
+}
+
+template <typename T>
+py::array view(const std::vector<T>& v, py::handle owner) {
+    return frozen(py::array(py::dtype::of<T>(), {static_cast<py::ssize_t>(v.size())},
+                            {static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner));
+}
+
+}  // namespace
+
+void bind_results(py::module_& m) {
+    py::class_<AllanResult>(m, "AllanResult",
+                            "One statistic over a tau grid (C++ allanins::AllanResult); read-only numpy fields.\n"
+                            "allanins.oadev() and friends wrap it in allanins.allan.AllanResult.")
+        .def_property_readonly("statistic", [](const AllanResult& r) { return std::string(name(r.statistic)); },
+                               "'oadev', 'adev', 'mdev', 'tdev', 'hdev' or 'ohdev'")
+        .def_readonly("tau0", &AllanResult::tau0, "sample period, s")
+        .def_readonly("n_phase", &AllanResult::n_phase, "phase points per channel")
+        .def_property_readonly("m", [](py::object self) { return view(self.cast<const AllanResult&>().m, self); },
+                               "averaging factors (M,), int64")
+        .def_property_readonly("taus", [](py::object self) { return view(self.cast<const AllanResult&>().taus, self); },
+                               "averaging times (M,), s")
+        .def_property_readonly("dev", [](py::object self) { return view(self.cast<const AllanResult&>().dev, self); },
+                               "deviations (M, C), in the units of the rate input (tdev: of its integral)")
+        .def_property_readonly("n", [](py::object self) { return view(self.cast<const AllanResult&>().n, self); },
+                               "terms of each point (M, C), int64");
+    py::class_<ConfidenceResult>(m, "ConfidenceResult",
+                                 "Confidence intervals of one AllanResult (C++ allanins::ConfidenceResult).")
+        .def_readonly("confidence", &ConfidenceResult::confidence, "two-sided confidence level")
+        .def_property_readonly("edf", [](py::object self) { return view(self.cast<const ConfidenceResult&>().edf, self); },
+                               "equivalent degrees of freedom (M, C)")
+        .def_property_readonly("dev_lo", [](py::object self) { return view(self.cast<const ConfidenceResult&>().dev_lo, self); },
+                               "lower bounds (M, C)")
+        .def_property_readonly("dev_hi", [](py::object self) { return view(self.cast<const ConfidenceResult&>().dev_hi, self); },
+                               "upper bounds (M, C)")
+        .def_property_readonly("alpha", [](py::object self) { return view(self.cast<const ConfidenceResult&>().alpha, self); },
+                               "noise type used at each point (M, C), int32 (S_y ~ f^alpha)");
+    py::class_<DeviationWithConfidence>(m, "DeviationWithConfidence", "A statistic and its intervals.")
+        .def_readonly("result", &DeviationWithConfidence::result)
+        .def_readonly("confidence", &DeviationWithConfidence::confidence);
+    py::class_<SegmentedDeviation>(m, "SegmentedDeviation",
+                                   "A statistic of a record with gaps, its intervals, and the segments used "
+                                   "(C++ allanins::SegmentedDeviation).")
+        .def_readonly("result", &SegmentedDeviation::result)
+        .def_readonly("confidence", &SegmentedDeviation::confidence)
+        .def_property_readonly(
+            "segments",
+            [](const SegmentedDeviation& r) {
+                std::vector<std::pair<std::int64_t, std::int64_t>> out;
+                for (const Segment& g : r.segments) out.emplace_back(g.begin, g.end);
+                return out;
+            },
+            "the (begin, end) sample ranges used, in order");
+}
+
+}  // namespace allanins::python
