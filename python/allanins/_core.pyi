@@ -8,7 +8,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AllanResult', 'B_from_psd', 'ConfidenceResult', 'CoordinatedTurnTrajectory', 'DeviationWithConfidence', 'ErrorPropagator', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'PaperTrajectory', 'SampledTrajectory', 'ScaleFactorInput', 'SegmentedDeviation', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_segments', 'deviation_segments_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'unit_constants', 'welch_psd']
+__all__: list[str] = ['AllanResult', 'B_from_psd', 'ConfidenceResult', 'CoordinatedTurnTrajectory', 'DeviationWithConfidence', 'ErrorPropagator', 'FitQuality', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'NoiseCoefficients', 'NoiseComponent', 'NoiseModel', 'PaperTrajectory', 'Propagation', 'SampledTrajectory', 'ScaleFactorInput', 'SegmentedDeviation', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_segments', 'deviation_segments_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'unit_constants', 'welch_psd']
 class InvalidArgument(ValueError):
     pass
 class AllanResult:
@@ -550,6 +550,155 @@ class SensorErrors:
     @gyro_trend.setter
     def gyro_trend(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
+class Propagation:
+    """
+    The error states along a trajectory (C++ allanins::Propagation<double>); read-only
+    numpy fields. allanins.propagate() wraps it.
+    """
+    @property
+    def P_end(self) -> numpy.ndarray:
+        """
+        the 9 x 9 covariance at the last time (envelope: x x^T)
+        """
+    @property
+    def mode(self) -> str:
+        ...
+    @property
+    def model(self) -> str:
+        ...
+    @property
+    def t(self) -> numpy.ndarray:
+        """
+        output times since start (n,), s
+        """
+    @property
+    def x(self) -> numpy.ndarray:
+        """
+        states (n, 9): dV m/s, dS m, dalpha rad (envelope: signed; covariance: 1-sigma)
+        """
+class NoiseComponent:
+    """
+    A Gauss-Markov process or a sinusoid of a noise model.
+    """
+    @property
+    def kind(self) -> str:
+        """
+        'gauss_markov' or 'sinusoid'
+        """
+    @property
+    def shape(self) -> float:
+        """
+        correlation time T (s) or frequency f (Hz)
+        """
+    @property
+    def shape_sd(self) -> float:
+        """
+        1-sigma of shape
+        """
+    @property
+    def weight(self) -> float:
+        """
+        sigma^2 (Gauss-Markov) or A^2 (sinusoid), unit^2
+        """
+    @property
+    def weight_sd(self) -> float:
+        """
+        1-sigma of weight
+        """
+class NoiseModel:
+    """
+    One channel's noise model: power-law weights and components.
+    """
+    @property
+    def components(self) -> list[NoiseComponent]:
+        ...
+    @property
+    def power(self) -> numpy.ndarray:
+        """
+        the weights Q^2, N^2, B_flicker^2, K^2, R^2 (5,)
+        """
+class FitQuality:
+    """
+    How well one channel's fitted model follows its curve.
+    """
+    @property
+    def adequate(self) -> bool:
+        ...
+    @property
+    def chi2_dof(self) -> float:
+        ...
+    @property
+    def excluded_short(self) -> int:
+        ...
+    @property
+    def floor_tau(self) -> float:
+        ...
+    @property
+    def model_error(self) -> float:
+        ...
+    @property
+    def points(self) -> int:
+        ...
+    @property
+    def tau_hi(self) -> float:
+        ...
+    @property
+    def tau_lo(self) -> float:
+        ...
+    @property
+    def worst_rel(self) -> float:
+        ...
+    @property
+    def worst_sigma(self) -> float:
+        ...
+    @property
+    def worst_tau(self) -> float:
+        ...
+class NoiseCoefficients:
+    """
+    Noise coefficients per channel (C++ allanins::NoiseCoefficients), SI, C x 5
+    (Q, N, B, K, R); read-only numpy fields. allanins.fit_noise() wraps it.
+    """
+    @property
+    def fitted(self) -> bool:
+        """
+        True for fit_noise(), False for read_slopes()
+        """
+    @property
+    def models(self) -> list[NoiseModel]:
+        """
+        per channel: the model behind the values
+        """
+    @property
+    def quality(self) -> list[FitQuality]:
+        """
+        per channel, fit_noise() only
+        """
+    @property
+    def resolved(self) -> numpy.ndarray:
+        """
+        whether the data determine each term (C, 5), bool
+        """
+    @property
+    def sigma(self) -> numpy.ndarray:
+        """
+        1-sigma uncertainty (C, 5)
+        """
+    @property
+    def squared(self) -> numpy.ndarray:
+        """
+        fit only: the power-law weights (C, 5)
+        """
+    @property
+    def squared_sd(self) -> numpy.ndarray:
+        """
+        fit only: their standard deviations (C, 5)
+        """
+    @property
+    def value(self) -> numpy.ndarray:
+        """
+        estimate where resolved, upper bound where not (C, 5)
+        """
 def B_from_psd(S: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
     B = sqrt(pi f S).
@@ -669,10 +818,10 @@ def error_source_names() -> list[str]:
     """
     Names of the 16 sensor error sources, in budget order.
     """
-def fit_noise(statistic: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], tau0: typing.SupportsFloat | typing.SupportsIndex, n_phase: typing.SupportsInt | typing.SupportsIndex, dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], edf: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], alpha: typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, n]", "flags.f_contiguous"], tau_min: typing.SupportsFloat | typing.SupportsIndex, tau_max: typing.SupportsFloat | typing.SupportsIndex, detect_filter: bool = True, max_gauss_markov: typing.SupportsInt | typing.SupportsIndex = 2, max_sinusoids: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple:
+def fit_noise(statistic: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], tau0: typing.SupportsFloat | typing.SupportsIndex, n_phase: typing.SupportsInt | typing.SupportsIndex, dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], edf: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], alpha: typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, n]", "flags.f_contiguous"], tau_min: typing.SupportsFloat | typing.SupportsIndex, tau_max: typing.SupportsFloat | typing.SupportsIndex, detect_filter: bool = True, max_gauss_markov: typing.SupportsInt | typing.SupportsIndex = 2, max_sinusoids: typing.SupportsInt | typing.SupportsIndex = 1) -> NoiseCoefficients:
     """
-    Low-level: -> (value, sigma, resolved, squared, squared_sd, models, quality); the matrices are C x 5
-    (Q, N, B, K, R), models and quality one dict per channel.
+    Low-level: -> NoiseCoefficients (its matrices C x 5: Q, N, B, K, R; models and quality one per
+    channel); use allanins.fit_noise().
     """
 def gauss_markov_from_allan(B: typing.SupportsFloat | typing.SupportsIndex, tau_min: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float]:
     """
@@ -706,9 +855,9 @@ def power_law_noise(n: typing.SupportsInt | typing.SupportsIndex, alpha: typing.
     
     Low-level entry point; use allanins.power_law_noise().
     """
-def propagate(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, stride: typing.SupportsInt | typing.SupportsIndex = 1, model: ModelOptions = ..., accel_gm_sigma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., accel_gm_tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., gyro_gm_sigma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., gyro_gm_tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ...) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 9]"]]:
+def propagate(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, stride: typing.SupportsInt | typing.SupportsIndex = 1, model: ModelOptions = ..., accel_gm_sigma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., accel_gm_tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., gyro_gm_sigma: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., gyro_gm_tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ...) -> Propagation:
     """
-    -> (t (n,), x (n, 9), P_end (9, 9)); Gauss-Markov biases (SI) in covariance mode only. Low level: use allanins.propagate().
+    -> Propagation (t (n,), x (n, 9), P_end (9, 9)); Gauss-Markov biases (SI) in covariance mode only. Low level: use allanins.propagate().
     """
 def propagate_increments(trajectory: Trajectory, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, dtheta_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], dv_b: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], model: ModelOptions = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]:
     """
@@ -730,9 +879,9 @@ def psd_level_white(N: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) 
     """
     One-sided PSD of white rate noise: 2 N^2, units^2/Hz.
     """
-def read_slopes(statistic: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], tau0: typing.SupportsFloat | typing.SupportsIndex, n_phase: typing.SupportsInt | typing.SupportsIndex, dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], edf: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], min_edf: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+def read_slopes(statistic: str, m: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], tau0: typing.SupportsFloat | typing.SupportsIndex, n_phase: typing.SupportsInt | typing.SupportsIndex, dev: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], edf: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], min_edf: typing.SupportsFloat | typing.SupportsIndex) -> NoiseCoefficients:
     """
-    Low-level: -> (value, sigma, resolved, squared, squared_sd), each C x 5 (Q, N, B, K, R).
+    Low-level: -> NoiseCoefficients (C x 5: Q, N, B, K, R); use allanins.read_slopes().
     """
 def schuler_period(lat_deg: typing.SupportsFloat | typing.SupportsIndex, alt_m: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> float:
     """

@@ -674,8 +674,8 @@ def propagate(trajectory, sensor, t_end: float = 600.0, dt: float = 0.01, mode: 
     if mode == "envelope" and (np.any(gm["accel_gm_sigma"] != 0) or np.any(gm["gyro_gm_sigma"] != 0)):
         raise ValueError("gauss_markov: Gauss-Markov biases are modelled in covariance mode only (the envelope has "
                          "no signed response for a zero-mean process); use mode='covariance'")
-    t, x, P = _core.propagate(trajectory, sensor, t_end, dt, mode, int(stride), model=opts, **gm)
-    out = Propagation(trajectory, sensor, t_end, dt, mode, t, x, P, opts)
+    core = _core.propagate(trajectory, sensor, t_end, dt, mode, int(stride), model=opts, **gm)
+    out = Propagation(trajectory, sensor, t_end, dt, mode, core.t, core.x, core.P_end, opts)
     if np.any(gm["accel_gm_sigma"] != 0) or np.any(gm["gyro_gm_sigma"] != 0):
         out.gauss_markov = gm
     return out

@@ -291,20 +291,21 @@ def _prepare(result: AllanResult):
     return dev, edf, alpha
 
 
-def _finish(method, raw, sensors, scale) -> NoiseCoefficients:
-    value, sigma, resolved, sq, sqsd = (np.array(a) for a in raw[:5])
-    models_raw, quality_raw = raw[5], raw[6]
+def _finish(method, raw: "_core.NoiseCoefficients", sensors, scale) -> NoiseCoefficients:
+    """The package's NoiseCoefficients from the core's, in SI (scaled by the data unit's ``scale``)."""
     s = scale[:, None]
     models = []
-    for c, m in enumerate(models_raw):
+    for c, m in enumerate(raw.models):
         k = float(scale[c]) ** 2
-        comps = [dict(kind=x["kind"], weight=x["weight"] * k, shape=x["shape"], weight_sd=x["weight_sd"] * k,
-                      shape_sd=x["shape_sd"]) for x in m["components"]]
-        models.append({"power": [p * k for p in m["power"]], "components": comps})
-    quality = [FitQuality(**q) for q in quality_raw] if quality_raw else None
-    return NoiseCoefficients(method=method, value=value * s, sigma_matrix=sigma * s,
-                             resolved_matrix=resolved.astype(bool), sensors=sensors, squared=sq * s * s,
-                             squared_sd=sqsd * s * s, models=models, quality=quality)
+        comps = [dict(kind=x.kind, weight=x.weight * k, shape=x.shape, weight_sd=x.weight_sd * k,
+                      shape_sd=x.shape_sd) for x in m.components]
+        models.append({"power": [float(p) * k for p in m.power], "components": comps})
+    fields = FitQuality.__dataclass_fields__
+    quality = [FitQuality(**{f: getattr(q, f) for f in fields}) for q in raw.quality] if raw.quality else None
+    return NoiseCoefficients(method=method, value=raw.value * s, sigma_matrix=raw.sigma * s,
+                             resolved_matrix=np.array(raw.resolved, dtype=bool), sensors=sensors,
+                             squared=raw.squared * s * s, squared_sd=raw.squared_sd * s * s, models=models,
+                             quality=quality)
 
 
 def fit_noise(result: AllanResult, *, sensors: Union[str, Sequence[Optional[str]], None] = None,

@@ -1,10 +1,12 @@
 #pragma once
 // Declarations shared by the bind_<concept>.cpp files of the _core module.
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <Eigen/Core>
 
 #include <string>
+#include <vector>
 
 #include "allanins/allan.hpp"
 #include "allanins/errors.hpp"
@@ -29,6 +31,35 @@ inline DataType parse_data_type(const std::string& s) {
     if (s == "increment") return DataType::increment;
     if (s == "phase") return DataType::phase;
     detail::throw_invalid("data_type must be 'rate', 'increment' or 'phase', got '", s, "'");
+}
+
+/// @p a made read-only.
+inline pybind11::array frozen(pybind11::array a) {
+    a.attr("setflags")(pybind11::arg("write") = false);
+    return a;
+}
+
+/// A read-only numpy view of an Eigen vector (M) or matrix (M x C, either storage order) owned by the
+/// Python object @p owner, which the view keeps alive: a result's field without a copy.
+template <typename Derived>
+pybind11::array view(const Eigen::PlainObjectBase<Derived>& x, pybind11::handle owner) {
+    using S = typename Derived::Scalar;
+    using pybind11::ssize_t;
+    const auto sz = static_cast<ssize_t>(sizeof(S));
+    const auto rows = static_cast<ssize_t>(x.rows()), cols = static_cast<ssize_t>(x.cols());
+    if constexpr (Derived::ColsAtCompileTime == 1)
+        return frozen(pybind11::array(pybind11::dtype::of<S>(), {rows}, {sz}, x.data(), owner));
+    else if constexpr (Derived::IsRowMajor)
+        return frozen(pybind11::array(pybind11::dtype::of<S>(), {rows, cols}, {sz * cols, sz}, x.data(), owner));
+    else
+        return frozen(pybind11::array(pybind11::dtype::of<S>(), {rows, cols}, {sz, sz * rows}, x.data(), owner));
+}
+
+/// A read-only numpy view of a std::vector owned by @p owner.
+template <typename T>
+pybind11::array view(const std::vector<T>& v, pybind11::handle owner) {
+    return frozen(pybind11::array(pybind11::dtype::of<T>(), {static_cast<pybind11::ssize_t>(v.size())},
+                                  {static_cast<pybind11::ssize_t>(sizeof(T))}, v.data(), owner));
 }
 
 void bind_results(pybind11::module_& m);

@@ -360,6 +360,21 @@ void bind_error_model(py::module_& m) {
     m.def("paper_sensor_errors", &paper_sensor_errors<double>, "The article's sensor errors (MODEL.md sections 2, 4), SI.");
 
     // ---- propagation ----
+    py::class_<Propagationd>(m, "Propagation",
+                             "The error states along a trajectory (C++ allanins::Propagation<double>); read-only\n"
+                             "numpy fields. allanins.propagate() wraps it.")
+        .def_property_readonly("mode", [](const Propagationd& p) {
+            return std::string(p.mode == PropagationMode::covariance ? "covariance" : "envelope");
+        })
+        .def_property_readonly("model", [](const Propagationd& p) {
+            return std::string(p.model == ErrorModel::local_level ? "local_level" : "article");
+        })
+        .def_property_readonly("t", [](py::object self) { return view(self.cast<const Propagationd&>().t, self); },
+                               "output times since start (n,), s")
+        .def_property_readonly("x", [](py::object self) { return view(self.cast<const Propagationd&>().x, self); },
+                               "states (n, 9): dV m/s, dS m, dalpha rad (envelope: signed; covariance: 1-sigma)")
+        .def_property_readonly("P_end", [](py::object self) { return view(self.cast<const Propagationd&>().P_end, self); },
+                               "the 9 x 9 covariance at the last time (envelope: x x^T)");
     m.def(
         "propagate",
         [](const Trajectoryd& traj, const SensorErrorsd& s, double t_end, double dt, const std::string& mode,
@@ -373,14 +388,14 @@ void bind_error_model(py::module_& m) {
                 py::gil_scoped_release release;
                 p = propagate(traj, s, o, md);
             }
-            return py::make_tuple(p.t, p.x, p.P_end);
+            return p;
         },
         py::arg("trajectory"), py::arg("sensor"), py::arg("t_end"), py::arg("dt"), py::arg("mode"), py::arg("stride") = 1,
         py::arg("model") = ModelOptions<double>{}, py::arg("accel_gm_sigma") = Vec3::Zero().eval(),
         py::arg("accel_gm_tau") = Vec3::Ones().eval(), py::arg("gyro_gm_sigma") = Vec3::Zero().eval(),
         py::arg("gyro_gm_tau") = Vec3::Ones().eval(),
-        "-> (t (n,), x (n, 9), P_end (9, 9)); Gauss-Markov biases (SI) in covariance mode only. Low level: use "
-        "allanins.propagate().");
+        "-> Propagation (t (n,), x (n, 9), P_end (9, 9)); Gauss-Markov biases (SI) in covariance mode only. Low "
+        "level: use allanins.propagate().");
 
     m.def(
         "error_budget",

@@ -54,39 +54,6 @@ ConfidenceResult run_confidence(const std::string& stat, const Eigen::Ref<const 
     return confidence(r, data, t, cl);
 }
 
-py::dict pack_model(const NoiseModel& m) {
-    py::list comps;
-    for (const auto& c : m.components) {
-        py::dict d;
-        d["kind"] = c.kind == ComponentKind::gauss_markov ? "gauss_markov" : "sinusoid";
-        d["weight"] = c.weight;
-        d["shape"] = c.shape;
-        d["weight_sd"] = c.weight_sd;
-        d["shape_sd"] = c.shape_sd;
-        comps.append(d);
-    }
-    py::dict out;
-    out["power"] = std::vector<double>(m.power.data(), m.power.data() + kNoiseTerms);
-    out["components"] = comps;
-    return out;
-}
-
-py::dict pack_quality(const FitQuality& q) {
-    py::dict d;
-    d["tau_lo"] = q.tau_lo;
-    d["tau_hi"] = q.tau_hi;
-    d["points"] = q.points;
-    d["excluded_short"] = q.excluded_short;
-    d["model_error"] = q.model_error;
-    d["chi2_dof"] = q.chi2_dof;
-    d["worst_rel"] = q.worst_rel;
-    d["worst_tau"] = q.worst_tau;
-    d["worst_sigma"] = q.worst_sigma;
-    d["floor_tau"] = q.floor_tau;
-    d["adequate"] = q.adequate;
-    return d;
-}
-
 NoiseModel unpack_model(const std::vector<double>& power, const std::vector<std::tuple<std::string, double, double>>& comps) {
     ALLANINS_CHECK(power.size() == static_cast<std::size_t>(kNoiseTerms), "power needs 5 entries (Q^2 .. R^2), got ",
                    power.size());
@@ -110,16 +77,49 @@ NoiseModel unpack_model(const std::vector<double>& power, const std::vector<std:
     return m;
 }
 
-py::tuple pack(const NoiseCoefficients& c) {
-    py::list models, quality;
-    for (const auto& m : c.models) models.append(pack_model(m));
-    for (const auto& q : c.quality) quality.append(pack_quality(q));
-    return py::make_tuple(c.value, c.sigma, c.resolved, c.squared, c.squared_sd, models, quality);
-}
-
 }  // namespace
 
 void bind_noise(py::module_& m) {
+    py::class_<NoiseComponent>(m, "NoiseComponent", "A Gauss-Markov process or a sinusoid of a noise model.")
+        .def_property_readonly("kind", [](const NoiseComponent& c) {
+            return std::string(c.kind == ComponentKind::gauss_markov ? "gauss_markov" : "sinusoid");
+        }, "'gauss_markov' or 'sinusoid'")
+        .def_readonly("weight", &NoiseComponent::weight, "sigma^2 (Gauss-Markov) or A^2 (sinusoid), unit^2")
+        .def_readonly("shape", &NoiseComponent::shape, "correlation time T (s) or frequency f (Hz)")
+        .def_readonly("weight_sd", &NoiseComponent::weight_sd, "1-sigma of weight")
+        .def_readonly("shape_sd", &NoiseComponent::shape_sd, "1-sigma of shape");
+    py::class_<NoiseModel>(m, "NoiseModel", "One channel's noise model: power-law weights and components.")
+        .def_property_readonly("power", [](py::object self) { return view(self.cast<const NoiseModel&>().power, self); },
+                               "the weights Q^2, N^2, B_flicker^2, K^2, R^2 (5,)")
+        .def_readonly("components", &NoiseModel::components);
+    py::class_<FitQuality>(m, "FitQuality", "How well one channel's fitted model follows its curve.")
+        .def_readonly("tau_lo", &FitQuality::tau_lo)
+        .def_readonly("tau_hi", &FitQuality::tau_hi)
+        .def_readonly("points", &FitQuality::points)
+        .def_readonly("excluded_short", &FitQuality::excluded_short)
+        .def_readonly("model_error", &FitQuality::model_error)
+        .def_readonly("chi2_dof", &FitQuality::chi2_dof)
+        .def_readonly("worst_rel", &FitQuality::worst_rel)
+        .def_readonly("worst_tau", &FitQuality::worst_tau)
+        .def_readonly("worst_sigma", &FitQuality::worst_sigma)
+        .def_readonly("floor_tau", &FitQuality::floor_tau)
+        .def_readonly("adequate", &FitQuality::adequate);
+    py::class_<NoiseCoefficients>(m, "NoiseCoefficients",
+                                  "Noise coefficients per channel (C++ allanins::NoiseCoefficients), SI, C x 5\n"
+                                  "(Q, N, B, K, R); read-only numpy fields. allanins.fit_noise() wraps it.")
+        .def_property_readonly("value", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().value, self); },
+                               "estimate where resolved, upper bound where not (C, 5)")
+        .def_property_readonly("sigma", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().sigma, self); },
+                               "1-sigma uncertainty (C, 5)")
+        .def_property_readonly("resolved", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().resolved, self); },
+                               "whether the data determine each term (C, 5), bool")
+        .def_property_readonly("squared", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().squared, self); },
+                               "fit only: the power-law weights (C, 5)")
+        .def_property_readonly("squared_sd", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().squared_sd, self); },
+                               "fit only: their standard deviations (C, 5)")
+        .def_readonly("fitted", &NoiseCoefficients::fitted, "True for fit_noise(), False for read_slopes()")
+        .def_readonly("models", &NoiseCoefficients::models, "per channel: the model behind the values")
+        .def_readonly("quality", &NoiseCoefficients::quality, "per channel, fit_noise() only");
     const char* cdoc =
         "confidence(statistic, data, rate, data_type, m, dev, cl) -> (edf, dev_lo, dev_hi, alpha)\n\n"
         "Low-level entry point; use the confidence= keyword of allanins.oadev() and friends.";
@@ -153,15 +153,13 @@ void bind_noise(py::module_& m) {
             opt.max_gauss_markov = max_gauss_markov;
             opt.max_sinusoids = max_sinusoids;
             py::gil_scoped_release release;
-            NoiseCoefficients f = fit_noise(r, ci, opt);
-            py::gil_scoped_acquire acquire;
-            return pack(f);
+            return fit_noise(r, ci, opt);
         },
         py::arg("statistic"), py::arg("m"), py::arg("tau0"), py::arg("n_phase"), py::arg("dev"), py::arg("edf"),
         py::arg("alpha"), py::arg("tau_min"), py::arg("tau_max"), py::arg("detect_filter") = true,
         py::arg("max_gauss_markov") = 2, py::arg("max_sinusoids") = 1,
-        "Low-level: -> (value, sigma, resolved, squared, squared_sd, models, quality); the matrices are C x 5\n"
-        "(Q, N, B, K, R), models and quality one dict per channel.");
+        "Low-level: -> NoiseCoefficients (its matrices C x 5: Q, N, B, K, R; models and quality one per\n"
+        "channel); use allanins.fit_noise().");
     m.def(
         "noise_model_adev",
         [](const std::vector<double>& power, const std::vector<std::tuple<std::string, double, double>>& comps,
@@ -182,11 +180,11 @@ void bind_noise(py::module_& m) {
             const AllanResult r = make_result(stat, mm, tau0, n_phase, dev);
             ConfidenceResult ci;
             ci.edf = edf_;
-            return pack(read_slopes(r, ci, min_edf));
+            return read_slopes(r, ci, min_edf);
         },
         py::arg("statistic"), py::arg("m"), py::arg("tau0"), py::arg("n_phase"), py::arg("dev"), py::arg("edf"),
         py::arg("min_edf"),
-        "Low-level: -> (value, sigma, resolved, squared, squared_sd), each C x 5 (Q, N, B, K, R).");
+        "Low-level: -> NoiseCoefficients (C x 5: Q, N, B, K, R); use allanins.read_slopes().");
     m.def(
         "sensor_errors_from_fit",
         [](const Eigen::Ref<const Eigen::MatrixXd>& value, const Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>& resolved,

@@ -16,32 +16,6 @@
 namespace py = pybind11;
 
 namespace allanins::python {
-namespace {
-
-py::array frozen(py::array a) {
-    a.attr("setflags")(py::arg("write") = false);
-    return a;
-}
-
-/// A read-only numpy view of a column-major Eigen matrix (M x C) or vector (M) owned by @p owner.
-template <typename Derived>
-py::array view(const Eigen::PlainObjectBase<Derived>& x, py::handle owner) {
-    using S = typename Derived::Scalar;
-    const auto sz = static_cast<py::ssize_t>(sizeof(S));
-    if constexpr (Derived::ColsAtCompileTime == 1)
-        return frozen(py::array(py::dtype::of<S>(), {static_cast<py::ssize_t>(x.rows())}, {sz}, x.data(), owner));
-    else
-        return frozen(py::array(py::dtype::of<S>(), {static_cast<py::ssize_t>(x.rows()), static_cast<py::ssize_t>(x.cols())},
-                                {sz, sz * static_cast<py::ssize_t>(x.rows())}, x.data(), owner));
-}
-
-template <typename T>
-py::array view(const std::vector<T>& v, py::handle owner) {
-    return frozen(py::array(py::dtype::of<T>(), {static_cast<py::ssize_t>(v.size())},
-                            {static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner));
-}
-
-}  // namespace
 
 void bind_results(py::module_& m) {
     py::class_<AllanResult>(m, "AllanResult",

@@ -1,0 +1,49 @@
+"""The compiled core returns its results as classes (not positional tuples) whose array fields are
+read-only numpy views of the C++ objects: the fit's coefficients and the propagation's states."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import allanins
+from allanins import _core, ins
+
+
+def _read_only(*arrays):
+    for a in arrays:
+        assert isinstance(a, np.ndarray) and not a.flags.writeable
+        with pytest.raises(ValueError, match="read-only"):
+            a.flat[0] = 0
+
+
+def test_the_fit_crosses_as_a_class():
+    rng = np.random.default_rng(3)
+    y = rng.standard_normal((200_000, 2)) * np.array([1e-3, 2e-3]) + np.cumsum(rng.standard_normal((200_000, 2)), 0) * 1e-7
+    r = allanins.oadev(y, rate=100.0)
+    raw = _core.fit_noise(r.statistic, r.m.tolist(), 1.0 / r.rate, int(r.n_phase), np.asfortranarray(r.dev),
+                          np.asfortranarray(r.edf), np.asfortranarray(r.alpha, dtype=np.int32), 0.0, np.inf)
+    assert isinstance(raw, _core.NoiseCoefficients) and raw.fitted
+    assert raw.value.shape == raw.sigma.shape == raw.resolved.shape == (2, 5) and raw.resolved.dtype == bool
+    _read_only(raw.value, raw.sigma, raw.resolved, raw.squared, raw.squared_sd)
+    assert len(raw.models) == len(raw.quality) == 2
+    assert isinstance(raw.models[0], _core.NoiseModel) and raw.models[0].power.shape == (5,)
+    _read_only(raw.models[0].power)
+    assert isinstance(raw.quality[0], _core.FitQuality) and raw.quality[0].points > 0
+    # the package's fit carries the same numbers (SI data: no unit scaling)
+    fit = allanins.fit_noise(r)
+    np.testing.assert_array_equal(fit.N, raw.value[:, 1])
+    # white noise of 1e-3 and 2e-3 per sample at 100 Hz: N = sigma / sqrt(rate)
+    np.testing.assert_allclose(fit.N, [1e-4, 2e-4], rtol=0.03)
+    with pytest.raises(AttributeError):
+        raw.value = np.zeros((2, 5))
+
+
+def test_the_propagation_crosses_as_a_class():
+    s = ins.paper_scenario()
+    core = _core.propagate(s.trajectory, s.sensor, 60.0, 0.1, "envelope", 10)
+    assert isinstance(core, _core.Propagation) and core.mode == "envelope" and core.model == "article"
+    assert core.x.shape == (core.t.size, 9) and core.P_end.shape == (9, 9)
+    _read_only(core.t, core.x, core.P_end)
+    np.testing.assert_allclose(core.P_end, np.outer(core.x[-1], core.x[-1]), rtol=1e-12, atol=0)
+    p = allanins.propagate(s.trajectory, s.sensor, t_end=60.0, dt=0.1, stride=10)
+    np.testing.assert_array_equal(p.x, core.x)
