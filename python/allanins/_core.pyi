@@ -8,7 +8,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AllanResult', 'B_from_psd', 'ConfidenceResult', 'CoordinatedTurnTrajectory', 'DeviationWithConfidence', 'ErrorPropagator', 'FitQuality', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'N_from_psd', 'NavigationTrajectory', 'NoiseCoefficients', 'NoiseComponent', 'NoiseModel', 'PaperTrajectory', 'Propagation', 'SampledTrajectory', 'ScaleFactorInput', 'SegmentedDeviation', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_segments', 'deviation_segments_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'unit_constants', 'welch_psd']
+__all__: list[str] = ['AllanResult', 'B_from_psd', 'ConfidenceResult', 'CoordinatedTurnTrajectory', 'DeviationWithConfidence', 'ErrorAllowance', 'ErrorBudget', 'ErrorPropagator', 'FitQuality', 'InvalidArgument', 'K_from_psd', 'LevelFlightTrajectory', 'ModelOptions', 'MonteCarloResult', 'N_from_psd', 'NavigationTrajectory', 'NoiseCoefficients', 'NoiseComponent', 'NoiseModel', 'PaperTrajectory', 'Propagation', 'PsdResult', 'SampledTrajectory', 'ScaleFactorInput', 'SegmentedDeviation', 'SensorErrors', 'Trajectory', 'chi2_quantile', 'compiled_for', 'confidence', 'deviation', 'deviation_in_place', 'deviation_segments', 'deviation_segments_in_place', 'deviation_with_confidence', 'edf', 'engineering_unit', 'error_allowance', 'error_budget', 'error_source_names', 'fit_noise', 'gauss_markov_from_allan', 'max_averaging_factor', 'monte_carlo', 'noise_model_adev', 'normal_gravity', 'paper_sensor_errors', 'power_law_noise', 'propagate', 'propagate_increments', 'psd_level_flicker', 'psd_level_quantization', 'psd_level_rrw', 'psd_level_white', 'read_slopes', 'schuler_period', 'sensor_errors_from_fit', 'simd_level', 'synthesize', 'unit_constants', 'welch_psd']
 class InvalidArgument(ValueError):
     pass
 class AllanResult:
@@ -576,6 +576,84 @@ class Propagation:
         """
         states (n, 9): dV m/s, dS m, dalpha rad (envelope: signed; covariance: 1-sigma)
         """
+class ErrorBudget:
+    """
+    Each non-zero source's own contribution at chosen times (C++ allanins::ErrorBudget);
+    read-only numpy fields. Propagation.budget() wraps it.
+    """
+    @property
+    def contribution(self) -> list:
+        """
+        per source: times x 9
+        """
+    @property
+    def mode(self) -> str:
+        ...
+    @property
+    def rss(self) -> numpy.ndarray:
+        ...
+    @property
+    def sources(self) -> list[str]:
+        ...
+    @property
+    def sum(self) -> numpy.ndarray:
+        ...
+    @property
+    def times(self) -> numpy.ndarray:
+        ...
+    @property
+    def total(self) -> numpy.ndarray:
+        ...
+class ErrorAllowance:
+    """
+    How far each source may grow for a position-error limit (C++ allanins::ErrorAllowance).
+    """
+    @property
+    def common_factor(self) -> float:
+        ...
+    @property
+    def current(self) -> float:
+        """
+        m
+        """
+    @property
+    def factor(self) -> numpy.ndarray:
+        ...
+    @property
+    def limit(self) -> float:
+        """
+        m
+        """
+    @property
+    def mode(self) -> str:
+        ...
+    @property
+    def sources(self) -> list[str]:
+        ...
+    @property
+    def time(self) -> float:
+        """
+        s
+        """
+class MonteCarloResult:
+    """
+    Monte Carlo summary (C++ allanins::MonteCarloResult).
+    """
+    @property
+    def final_states(self) -> numpy.ndarray:
+        ...
+    @property
+    def mean(self) -> numpy.ndarray:
+        ...
+    @property
+    def runs(self) -> int:
+        ...
+    @property
+    def sigma(self) -> numpy.ndarray:
+        ...
+    @property
+    def times(self) -> numpy.ndarray:
+        ...
 class NoiseComponent:
     """
     A Gauss-Markov process or a sinusoid of a noise model.
@@ -699,6 +777,40 @@ class NoiseCoefficients:
         """
         estimate where resolved, upper bound where not (C, 5)
         """
+class PsdResult:
+    """
+    Welch's one-sided PSD (C++ allanins::PsdResult); read-only numpy fields.
+    """
+    @property
+    def enbw_hz(self) -> float:
+        """
+        equivalent noise bandwidth of one bin, Hz
+        """
+    @property
+    def freq(self) -> numpy.ndarray:
+        """
+        frequencies (F,), Hz
+        """
+    @property
+    def psd(self) -> numpy.ndarray:
+        """
+        one-sided PSD (F, C), units^2/Hz
+        """
+    @property
+    def resolution_hz(self) -> float:
+        """
+        bin spacing rate / L, Hz
+        """
+    @property
+    def segment_length(self) -> int:
+        """
+        L, samples
+        """
+    @property
+    def segments(self) -> int:
+        """
+        averaged segments
+        """
 def B_from_psd(S: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """
     B = sqrt(pi f S).
@@ -806,13 +918,13 @@ def engineering_unit(sensor: str, term: typing.SupportsInt | typing.SupportsInde
     """
     (name, SI unit, SI value of one engineering unit) for a gyro or accel coefficient (0..4 = Q, N, B, K, R).
     """
-def error_allowance(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, time: typing.SupportsFloat | typing.SupportsIndex, limit: typing.SupportsFloat | typing.SupportsIndex, weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], model: ModelOptions = ...) -> tuple[list[str], list[float], float, float]:
+def error_allowance(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, time: typing.SupportsFloat | typing.SupportsIndex, limit: typing.SupportsFloat | typing.SupportsIndex, weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], model: ModelOptions = ...) -> ErrorAllowance:
     """
-    -> (sources, factors, current, common_factor). Low level: use allanins.allowance().
+    -> ErrorAllowance. Low level: use allanins.allowance().
     """
-def error_budget(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], model: ModelOptions = ...) -> tuple[list[str], list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]]:
+def error_budget(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], model: ModelOptions = ...) -> ErrorBudget:
     """
-    -> (sources, contributions [len x (times, 9)], sum, rss, total). Low level: use Propagation.budget().
+    -> ErrorBudget. Low level: use Propagation.budget().
     """
 def error_source_names() -> list[str]:
     """
@@ -831,9 +943,9 @@ def max_averaging_factor(statistic: str, n_phase: typing.SupportsInt | typing.Su
     """
     Largest m with at least one term for n_phase phase points.
     """
-def monte_carlo(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, runs: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], model: ModelOptions = ...) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 9]"]]:
+def monte_carlo(trajectory: Trajectory, sensor: SensorErrors, t_end: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, runs: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], model: ModelOptions = ...) -> MonteCarloResult:
     """
-    -> (mean, sigma, final_states). Low level: use allanins.monte_carlo().
+    -> MonteCarloResult. Low level: use allanins.monte_carlo().
     """
 def noise_model_adev(power: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], components: collections.abc.Sequence[tuple[str, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]], taus: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
@@ -910,16 +1022,16 @@ def unit_constants() -> dict:
     value of one unit. allanins.units exposes them as module constants.
     """
 @typing.overload
-def welch_psd(data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, segment_length: typing.SupportsInt | typing.SupportsIndex, overlap: typing.SupportsFloat | typing.SupportsIndex, detrend: str) -> tuple:
+def welch_psd(data: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, segment_length: typing.SupportsInt | typing.SupportsIndex, overlap: typing.SupportsFloat | typing.SupportsIndex, detrend: str) -> PsdResult:
     """
-    welch_psd(data, rate, segment_length, overlap, detrend) -> (freq, psd, L, segments, resolution, enbw)
+    welch_psd(data, rate, segment_length, overlap, detrend) -> PsdResult
     
     Low-level entry point; use allanins.psd(). data is a C-ordered N x C array; segment_length 0 = auto.
     """
 @typing.overload
-def welch_psd(data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, segment_length: typing.SupportsInt | typing.SupportsIndex, overlap: typing.SupportsFloat | typing.SupportsIndex, detrend: str) -> tuple:
+def welch_psd(data: typing.Annotated[numpy.typing.NDArray[numpy.float32], "[m, n]", "flags.c_contiguous"], rate: typing.SupportsFloat | typing.SupportsIndex, segment_length: typing.SupportsInt | typing.SupportsIndex, overlap: typing.SupportsFloat | typing.SupportsIndex, detrend: str) -> PsdResult:
     """
-    welch_psd(data, rate, segment_length, overlap, detrend) -> (freq, psd, L, segments, resolution, enbw)
+    welch_psd(data, rate, segment_length, overlap, detrend) -> PsdResult
     
     Low-level entry point; use allanins.psd(). data is a C-ordered N x C array; segment_length 0 = auto.
     """

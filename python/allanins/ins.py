@@ -605,10 +605,9 @@ class Propagation(_NineStates):
             raise ValueError("budget: this propagation has Gauss-Markov biases, which the error budget does not "
                              "model; propagate without gauss_markov for the budget of the sensor errors")
         ts = np.array([self.t_end]) if times is None else _times_array(times)
-        names, contrib, ssum, rss, total = _core.error_budget(self.trajectory, self.sensor, self.t_end, self.dt,
-                                                              self.mode, ts, model=self.model)
-        return ErrorBudget(self.mode, ts, list(names), {n: np.asarray(c) for n, c in zip(names, contrib)},
-                           np.asarray(ssum), np.asarray(rss), np.asarray(total), frame=self.frame)
+        b = _core.error_budget(self.trajectory, self.sensor, self.t_end, self.dt, self.mode, ts, model=self.model)
+        return ErrorBudget(self.mode, ts, list(b.sources), dict(zip(b.sources, b.contribution)), b.sum, b.rss,
+                           b.total, frame=self.frame)
 
     @property
     def frame(self) -> tuple:
@@ -804,9 +803,8 @@ def allowance(trajectory, sensor, limit: float, time: float = 600.0, t_end: Opti
         w = np.array(table[axes])
     else:
         w = _axes3(axes, "axes", 1.0)
-    names, factors, current, common = _core.error_allowance(trajectory, sensor, t_end, dt, mode, time, limit, w,
-                                                            model=opts)
-    return Allowance(mode, time, limit, dict(zip(names, factors)), current, common)
+    a = _core.error_allowance(trajectory, sensor, t_end, dt, mode, time, limit, w, model=opts)
+    return Allowance(mode, time, limit, dict(zip(a.sources, (float(f) for f in a.factor))), a.current, a.common_factor)
 
 
 class MonteCarloResult(NamedTuple):
@@ -846,9 +844,9 @@ def monte_carlo(trajectory, sensor, runs: int = 1000, times: Union[float, Sequen
         raise ValueError(f"seed must be a non-negative integer, got {shown(seed)}")
     t_end = float(ts.max()) if t_end is None else _check_real(t_end, "t_end", positive=True)
     opts = _resolve_model(trajectory, model, vertical, earth_rate, baro_gains)
-    mean, sigma, final = _core.monte_carlo(trajectory, sensor, t_end, _check_real(dt, "dt", positive=True),
-                                           int(runs), int(seed), ts, model=opts)
-    return MonteCarloResult(ts, np.asarray(mean), np.asarray(sigma), np.asarray(final))
+    r = _core.monte_carlo(trajectory, sensor, t_end, _check_real(dt, "dt", positive=True), int(runs), int(seed), ts,
+                          model=opts)
+    return MonteCarloResult(ts, r.mean, r.sigma, r.final_states)
 
 
 def propagate_increments(trajectory, dtheta_b, dv_b, dt: float = 0.01,

@@ -272,10 +272,9 @@ def psd(data: ArrayLike, rate: float, *, segment_length: Optional[int] = None, o
     if x.dtype not in (np.float32, np.float64):
         x = x.astype(np.float64)
     x = np.ascontiguousarray(x)
-    freq, s, L, segments, resolution, enbw = _core.welch_psd(x, float(rate), int(segment_length),
-                                                             float(overlap), detrend)
-    return PsdResult(freq=freq, psd=s[:, 0] if one_d else s, segment_length=int(L), segments=int(segments),
-                     resolution=float(resolution), enbw=float(enbw))
+    r = _core.welch_psd(x, float(rate), int(segment_length), float(overlap), detrend)
+    return PsdResult(freq=r.freq, psd=r.psd[:, 0] if one_d else r.psd, segment_length=int(r.segment_length),
+                     segments=int(r.segments), resolution=float(r.resolution_hz), enbw=float(r.enbw_hz))
 
 
 def psd_level_white(N: ArrayLike) -> np.ndarray:

@@ -397,6 +397,47 @@ void bind_error_model(py::module_& m) {
         "-> Propagation (t (n,), x (n, 9), P_end (9, 9)); Gauss-Markov biases (SI) in covariance mode only. Low "
         "level: use allanins.propagate().");
 
+    auto mode_name = [](PropagationMode md) {
+        return std::string(md == PropagationMode::covariance ? "covariance" : "envelope");
+    };
+    py::class_<ErrorBudgetd>(m, "ErrorBudget",
+                             "Each non-zero source's own contribution at chosen times (C++ allanins::ErrorBudget);\n"
+                             "read-only numpy fields. Propagation.budget() wraps it.")
+        .def_property_readonly("mode", [mode_name](const ErrorBudgetd& b) { return mode_name(b.mode); })
+        .def_property_readonly("times", [](py::object self) { return view(self.cast<const ErrorBudgetd&>().times, self); })
+        .def_property_readonly("sources", [](const ErrorBudgetd& b) {
+            std::vector<std::string> names;
+            for (ErrorSource src : b.sources) names.emplace_back(error_source_name(src));
+            return names;
+        })
+        .def_property_readonly("contribution", [](py::object self) {
+            py::list out;
+            for (const auto& c : self.cast<const ErrorBudgetd&>().contribution) out.append(view(c, self));
+            return out;
+        }, "per source: times x 9")
+        .def_property_readonly("sum", [](py::object self) { return view(self.cast<const ErrorBudgetd&>().sum, self); })
+        .def_property_readonly("rss", [](py::object self) { return view(self.cast<const ErrorBudgetd&>().rss, self); })
+        .def_property_readonly("total", [](py::object self) { return view(self.cast<const ErrorBudgetd&>().total, self); });
+    py::class_<ErrorAllowanced>(m, "ErrorAllowance",
+                                "How far each source may grow for a position-error limit (C++ allanins::ErrorAllowance).")
+        .def_property_readonly("mode", [mode_name](const ErrorAllowanced& a) { return mode_name(a.mode); })
+        .def_readonly("time", &ErrorAllowanced::time, "s")
+        .def_readonly("limit", &ErrorAllowanced::limit, "m")
+        .def_readonly("current", &ErrorAllowanced::current, "m")
+        .def_property_readonly("sources", [](const ErrorAllowanced& a) {
+            std::vector<std::string> names;
+            for (ErrorSource src : a.sources) names.emplace_back(error_source_name(src));
+            return names;
+        })
+        .def_property_readonly("factor", [](py::object self) { return view(self.cast<const ErrorAllowanced&>().factor, self); })
+        .def_readonly("common_factor", &ErrorAllowanced::common_factor);
+    py::class_<MonteCarloResultd>(m, "MonteCarloResult", "Monte Carlo summary (C++ allanins::MonteCarloResult).")
+        .def_property_readonly("times", [](py::object self) { return view(self.cast<const MonteCarloResultd&>().times, self); })
+        .def_property_readonly("mean", [](py::object self) { return view(self.cast<const MonteCarloResultd&>().mean, self); })
+        .def_property_readonly("sigma", [](py::object self) { return view(self.cast<const MonteCarloResultd&>().sigma, self); })
+        .def_property_readonly("final_states",
+                               [](py::object self) { return view(self.cast<const MonteCarloResultd&>().final_states, self); })
+        .def_readonly("runs", &MonteCarloResultd::runs);
     m.def(
         "error_budget",
         [](const Trajectoryd& traj, const SensorErrorsd& s, double t_end, double dt, const std::string& mode,
@@ -407,12 +448,10 @@ void bind_error_model(py::module_& m) {
                 py::gil_scoped_release release;
                 b = error_budget(traj, s, options(t_end, dt, 1, model), md, times);
             }
-            std::vector<std::string> names;
-            for (ErrorSource src : b.sources) names.emplace_back(error_source_name(src));
-            return py::make_tuple(names, b.contribution, b.sum, b.rss, b.total);
+            return b;
         },
         py::arg("trajectory"), py::arg("sensor"), py::arg("t_end"), py::arg("dt"), py::arg("mode"), py::arg("times"),
-        py::arg("model") = ModelOptions<double>{}, "-> (sources, contributions [len x (times, 9)], sum, rss, total). Low level: use Propagation.budget().");
+        py::arg("model") = ModelOptions<double>{}, "-> ErrorBudget. Low level: use Propagation.budget().");
 
     m.def(
         "error_allowance",
@@ -424,13 +463,11 @@ void bind_error_model(py::module_& m) {
                 py::gil_scoped_release release;
                 a = error_allowance(traj, s, options(t_end, dt, 1, model), md, T, limit, weights);
             }
-            std::vector<std::string> names;
-            for (ErrorSource src : a.sources) names.emplace_back(error_source_name(src));
-            return py::make_tuple(names, a.factor, a.current, a.common_factor);
+            return a;
         },
         py::arg("trajectory"), py::arg("sensor"), py::arg("t_end"), py::arg("dt"), py::arg("mode"), py::arg("time"),
         py::arg("limit"), py::arg("weights"), py::arg("model") = ModelOptions<double>{},
-        "-> (sources, factors, current, common_factor). Low level: use allanins.allowance().");
+        "-> ErrorAllowance. Low level: use allanins.allowance().");
 
     m.def(
         "monte_carlo",
@@ -441,10 +478,10 @@ void bind_error_model(py::module_& m) {
                 py::gil_scoped_release release;
                 r = monte_carlo(traj, s, options(t_end, dt, 1, model), runs, seed, times);
             }
-            return py::make_tuple(r.mean, r.sigma, r.final_states);
+            return r;
         },
         py::arg("trajectory"), py::arg("sensor"), py::arg("t_end"), py::arg("dt"), py::arg("runs"), py::arg("seed"),
-        py::arg("times"), py::arg("model") = ModelOptions<double>{}, "-> (mean, sigma, final_states). Low level: use allanins.monte_carlo().");
+        py::arg("times"), py::arg("model") = ModelOptions<double>{}, "-> MonteCarloResult. Low level: use allanins.monte_carlo().");
 
     m.def(
         "propagate_increments",

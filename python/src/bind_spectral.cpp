@@ -66,23 +66,28 @@ py::array_t<double> power_law_py(Eigen::Index n, double alpha, Eigen::Index chan
 }
 
 template <typename Scalar>
-py::tuple psd_py(const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate, Eigen::Index segment_length,
+PsdResult psd_py(const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate, Eigen::Index segment_length,
                  double overlap, const std::string& detrend) {
     WelchOptions opt;
     opt.segment_length = segment_length;
     opt.overlap = overlap;
     opt.detrend = parse_detrend(detrend);
-    PsdResult r;
-    {
-        py::gil_scoped_release release;
-        r = welch_psd(data, rate, opt);
-    }
-    return py::make_tuple(r.freq, r.psd, r.segment_length, r.segments, r.resolution_hz, r.enbw_hz);
+    py::gil_scoped_release release;
+    return welch_psd(data, rate, opt);
 }
 
 }  // namespace
 
 void bind_spectral(py::module_& m) {
+    py::class_<PsdResult>(m, "PsdResult", "Welch's one-sided PSD (C++ allanins::PsdResult); read-only numpy fields.")
+        .def_property_readonly("freq", [](py::object self) { return view(self.cast<const PsdResult&>().freq, self); },
+                               "frequencies (F,), Hz")
+        .def_property_readonly("psd", [](py::object self) { return view(self.cast<const PsdResult&>().psd, self); },
+                               "one-sided PSD (F, C), units^2/Hz")
+        .def_readonly("segment_length", &PsdResult::segment_length, "L, samples")
+        .def_readonly("segments", &PsdResult::segments, "averaged segments")
+        .def_readonly("resolution_hz", &PsdResult::resolution_hz, "bin spacing rate / L, Hz")
+        .def_readonly("enbw_hz", &PsdResult::enbw_hz, "equivalent noise bandwidth of one bin, Hz");
     m.def("synthesize", &synthesize_py, py::arg("n"), py::arg("rate"), py::arg("coeffs"), py::arg("seed"),
           py::arg("data_type"),
           "synthesize(n, rate, coeffs, seed, data_type) -> ndarray (n, C)\n\n"
@@ -91,7 +96,7 @@ void bind_spectral(py::module_& m) {
           "power_law_noise(n, alpha, channels, seed) -> ndarray (n, C)\n\n"
           "Low-level entry point; use allanins.power_law_noise().");
     const char* psd_doc =
-        "welch_psd(data, rate, segment_length, overlap, detrend) -> (freq, psd, L, segments, resolution, enbw)\n\n"
+        "welch_psd(data, rate, segment_length, overlap, detrend) -> PsdResult\n\n"
         "Low-level entry point; use allanins.psd(). data is a C-ordered N x C array; segment_length 0 = auto.";
     m.def("welch_psd", &psd_py<double>, py::arg("data").noconvert(), py::arg("rate"), py::arg("segment_length"),
           py::arg("overlap"), py::arg("detrend"), psd_doc);

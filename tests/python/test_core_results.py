@@ -47,3 +47,18 @@ def test_the_propagation_crosses_as_a_class():
     np.testing.assert_allclose(core.P_end, np.outer(core.x[-1], core.x[-1]), rtol=1e-12, atol=0)
     p = allanins.propagate(s.trajectory, s.sensor, t_end=60.0, dt=0.1, stride=10)
     np.testing.assert_array_equal(p.x, core.x)
+
+
+def test_budget_allowance_and_monte_carlo_cross_as_classes():
+    s = ins.paper_scenario()
+    b = _core.error_budget(s.trajectory, s.sensor, 60.0, 0.1, "envelope", np.array([30.0, 60.0]))
+    assert isinstance(b, _core.ErrorBudget) and b.mode == "envelope" and len(b.sources) == len(b.contribution) > 0
+    _read_only(b.times, b.sum, b.rss, b.total, *b.contribution)
+    # envelope mode: the signed contributions add up to the full run
+    np.testing.assert_allclose(b.sum, b.total, rtol=1e-9, atol=1e-12)
+    a = _core.error_allowance(s.trajectory, s.sensor, 60.0, 0.1, "envelope", 60.0, 10.0, np.ones(3))
+    assert isinstance(a, _core.ErrorAllowance) and a.factor.size == len(a.sources)
+    assert a.common_factor == pytest.approx(10.0 / a.current)
+    mc = _core.monte_carlo(s.trajectory, s.sensor, 2.0, 0.1, 5, 1, np.array([1.0, 2.0]))
+    assert isinstance(mc, _core.MonteCarloResult) and mc.runs == 5 and mc.final_states.shape == (5, 9)
+    _read_only(mc.times, mc.mean, mc.sigma, mc.final_states)
