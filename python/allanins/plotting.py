@@ -153,13 +153,21 @@ def plot_allan(result, names: Sequence[str], sensors: Sequence[str], path: str, 
                 for t, v in parts.items():
                     if t == "B" or not res[t] or q[t] <= 0:
                         continue
-                    ax.loglog(tf, v / scale, ":", color=col, lw=0.9)
+                    # drawn where the term carries at least a tenth of the model's deviation: beyond, a
+                    # line decades below the data would only stretch the axis
+                    idx = np.flatnonzero(v >= 0.1 * _total)
+                    if idx.size < 2:
+                        continue
+                    ax.loglog(tf[idx], v[idx] / scale, ":", color=col, lw=0.9)
                     if t in labelled:
                         continue  # one label per term and panel: the lines of close channels coincide
                     labelled.add(t)
-                    k = min(max({"Q": 1, "N": 2, "K": 9, "R": 10}[t] * len(tf) // 12, 0), len(tf) - 1)
+                    # Q and N are labelled near the start of their stretch, K and R near its end
+                    frac = {"Q": 0.15, "N": 0.35, "K": 0.75, "R": 0.9}[t]
+                    k = int(idx[min(int(frac * idx.size), idx.size - 1)])
                     ax.annotate(f"{t} ({_TERM_SLOPE[t]})", (tf[k], v[k] / scale), fontsize=7, color="0.25",
-                                textcoords="offset points", xytext=(6, -14))
+                                textcoords="offset points", xytext=(6, -16),
+                                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.75))
                 # B: the floor of the model, marked where the fit reads it (a bound when unresolved)
                 if quality:
                     yb = q["B"] * math.sqrt(2.0 * math.log(2.0) / math.pi) / scale
