@@ -154,50 +154,59 @@ void add_group_sums(const double* u, Index len, const std::int64_t* m, double* o
     }
 }
 
-/// The moments of the @p n values at @p x for a least-squares quadratic in t_j = (j - half) * inv:
-/// out = {sum x, sum x t, sum x t^2}.
-inline void acf_moments(const double* x, Index n, double half, double inv, double* out) {
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-    for (Index j = 0; j < n; ++j) {
+/// Adds to s = {sum x, sum x t, sum x t^2} the values x[j0 .. n) (t_j = (j - half) * inv): the moments
+/// of a least-squares quadratic in t. The vector kernels finish their remainder with it.
+inline void acf_moments_tail(const double* x, Index j0, Index n, double half, double inv, double* s) {
+    for (Index j = j0; j < n; ++j) {
         const double t = (static_cast<double>(j) - half) * inv;
-        s0 += x[j];
-        s1 += x[j] * t;
-        s2 += x[j] * t * t;
+        s[0] += x[j];
+        s[1] += x[j] * t;
+        s[2] += x[j] * t * t;
     }
-    out[0] = s0;
-    out[1] = s1;
-    out[2] = s2;
 }
 
-/// The residuals e_j = x_j - (c[0] + c[1] t_j + c[2] t_j^2) of the @p n values at @p x (t_j as in
-/// acf_moments) into @p e, with out = {sum e, sum e^2, sum_{j < n-1} e_j e_{j+1}}.
-inline void acf_residual(const double* x, Index n, double half, double inv, const double* c, double* e,
-                         double* out) {
-    double s1 = 0.0, s2 = 0.0, p = 0.0;
-    for (Index j = 0; j < n; ++j) {
+/// The moments of the @p n values at @p x: out = {sum x, sum x t, sum x t^2}.
+inline void acf_moments(const double* x, Index n, double half, double inv, double* out) {
+    out[0] = out[1] = out[2] = 0.0;
+    acf_moments_tail(x, 0, n, half, inv, out);
+}
+
+/// The residuals e_j = x_j - (c[0] + c[1] t_j + c[2] t_j^2) for j in [j0, n) into @p e, added to
+/// s = {sum e, sum e^2, sum e_j-1 e_j over j > j0} (the pairs before j0 are the caller's).
+inline void acf_residual_tail(const double* x, Index j0, Index n, double half, double inv, const double* c,
+                              double* e, double* s) {
+    for (Index j = j0; j < n; ++j) {
         const double t = (static_cast<double>(j) - half) * inv;
         e[j] = x[j] - (c[0] + t * (c[1] + t * c[2]));
-        s1 += e[j];
-        s2 += e[j] * e[j];
-        if (j > 0) p += e[j - 1] * e[j];
+        s[0] += e[j];
+        s[1] += e[j] * e[j];
+        if (j > j0) s[2] += e[j - 1] * e[j];
     }
-    out[0] = s1;
-    out[1] = s2;
-    out[2] = p;
 }
 
-/// The first differences y_j = x_{j+1} - x_j of the @p n values at @p x into @p y (n - 1 values), with
-/// out = {sum (y - mu)^2, sum_{j < n-2} (y_j - mu)(y_{j+1} - mu)} about the given mean @p mu.
-inline void acf_difference(const double* x, Index n, double mu, double* y, double* out) {
-    double s2 = 0.0, p = 0.0;
-    for (Index j = 0; j + 1 < n; ++j) {
+/// The residuals of the @p n values at @p x into @p e, with out = {sum e, sum e^2, sum_{j < n-1} e_j e_{j+1}}.
+inline void acf_residual(const double* x, Index n, double half, double inv, const double* c, double* e,
+                         double* out) {
+    out[0] = out[1] = out[2] = 0.0;
+    acf_residual_tail(x, 0, n, half, inv, c, e, out);
+}
+
+/// The first differences y_j = x_{j+1} - x_j for j in [j0, n - 1) into @p y, added to
+/// s = {sum (y - mu)^2, sum (y_j - mu)(y_{j+1} - mu) for j + 2 < n}.
+inline void acf_difference_tail(const double* x, Index j0, Index n, double mu, double* y, double* s) {
+    for (Index j = j0; j + 1 < n; ++j) {
         y[j] = x[j + 1] - x[j];
         const double d = y[j] - mu;
-        s2 += d * d;
-        if (j + 2 < n) p += d * ((x[j + 2] - x[j + 1]) - mu);
+        s[0] += d * d;
+        if (j + 2 < n) s[1] += d * ((x[j + 2] - x[j + 1]) - mu);
     }
-    out[0] = s2;
-    out[1] = p;
+}
+
+/// The first differences of the @p n values at @p x into @p y (n - 1 values), with
+/// out = {sum (y - mu)^2, sum_{j < n-2} (y_j - mu)(y_{j+1} - mu)} about the given mean @p mu.
+inline void acf_difference(const double* x, Index n, double mu, double* y, double* out) {
+    out[0] = out[1] = 0.0;
+    acf_difference_tail(x, 0, n, mu, y, out);
 }
 
 #if defined(ALLANINS_X86_DISPATCH)

@@ -108,7 +108,8 @@ ALLANINS_SIMD_FN inline void group_sums_3x1(const double* u, Index len, const st
     group_sums<3, 1>(u, len, m, out);
 }
 
-/// The same contracts as detail::acf_moments, acf_residual and acf_difference (allan_kernels.hpp).
+/// The same contracts as detail::acf_moments, acf_residual and acf_difference (allan_kernels.hpp), whose
+/// scalar tails finish the remainder after the vector loop.
 ALLANINS_SIMD_FN inline void acf_moments(const double* x, Index n, double half, double inv, double* out) {
     vd b0{}, b1{}, b2{}, idx;
     for (Index k = 0; k < W; ++k) idx[k] = static_cast<double>(k);
@@ -122,16 +123,10 @@ ALLANINS_SIMD_FN inline void acf_moments(const double* x, Index n, double half, 
         b1 += vt;
         b2 += vt * t;
     }
-    double s0 = hsum(b0), s1 = hsum(b1), s2 = hsum(b2);
-    for (; j < n; ++j) {
-        const double t = (static_cast<double>(j) - half) * inv;
-        s0 += x[j];
-        s1 += x[j] * t;
-        s2 += x[j] * t * t;
-    }
-    out[0] = s0;
-    out[1] = s1;
-    out[2] = s2;
+    out[0] = hsum(b0);
+    out[1] = hsum(b1);
+    out[2] = hsum(b2);
+    acf_moments_tail(x, j, n, half, inv, out);
 }
 
 ALLANINS_SIMD_INLINE void acf_poly(vd& e, const double* x, double j, const vd& idx, double half, double inv,
@@ -156,18 +151,10 @@ ALLANINS_SIMD_FN inline void acf_residual(const double* x, Index n, double half,
         s2 += a * a;
         p += a * b;
     }
-    double r1 = hsum(s1), r2 = hsum(s2), rp = hsum(p);
-    const Index tail = j;  // the pairs (i, i + 1) with i < tail are counted
-    for (; j < n; ++j) {
-        const double t = (static_cast<double>(j) - half) * inv;
-        e[j] = x[j] - (c[0] + t * (c[1] + t * c[2]));
-        r1 += e[j];
-        r2 += e[j] * e[j];
-        if (j > tail) rp += e[j - 1] * e[j];
-    }
-    out[0] = r1;
-    out[1] = r2;
-    out[2] = rp;
+    out[0] = hsum(s1);
+    out[1] = hsum(s2);
+    out[2] = hsum(p);  // the pairs (i, i + 1) with i < j are counted
+    acf_residual_tail(x, j, n, half, inv, c, e, out);
 }
 
 ALLANINS_SIMD_FN inline void acf_difference(const double* x, Index n, double mu, double* y, double* out) {
@@ -184,15 +171,9 @@ ALLANINS_SIMD_FN inline void acf_difference(const double* x, Index n, double mu,
         s2 += d0 * d0;
         p += d0 * d1;
     }
-    double r2 = hsum(s2), rp = hsum(p);
-    for (; j + 1 < n; ++j) {
-        y[j] = x[j + 1] - x[j];
-        const double d = y[j] - mu;
-        r2 += d * d;
-        if (j + 2 < n) rp += d * ((x[j + 2] - x[j + 1]) - mu);
-    }
-    out[0] = r2;
-    out[1] = rp;
+    out[0] = hsum(s2);
+    out[1] = hsum(p);
+    acf_difference_tail(x, j, n, mu, y, out);
 }
 
 #undef ALLANINS_SIMD_FN
