@@ -270,6 +270,17 @@ void integrate(const Scalar* x, Eigen::Index N, Eigen::Index c, double scale, do
     }
 }
 
+/// Phase input's normalisation, in place on the @p n doubles at @p v: the line through the first and the
+/// last sample removed, scaled by @p rate. Returns whether every result is finite (a non-finite sample
+/// makes its term NaN, and 0 * NaN is NaN: the sum of v * 0 is 0 exactly when all are finite).
+inline bool detrend_phase(double* v, Eigen::Index n, double rate) {
+    Eigen::Map<Eigen::ArrayXd> a(v, n);
+    const double x0 = a[0];
+    const double slope = (a[n - 1] - x0) / static_cast<double>(n - 1);
+    a = ((a - x0) - slope * Eigen::ArrayXd::LinSpaced(n, 0.0, static_cast<double>(n - 1))) * rate;
+    return (a * 0.0).sum() == 0.0;
+}
+
 /// Overlapping Allan sum: sum_{i<n} (u[i+2m] - 2u[i+m] + u[i])^2 over the n terms at @p u (the kernel
 /// of detail/allan_kernels.hpp, behind a compiled boundary).
 double overlapping_allan_sum(const double* u, Eigen::Index n, Eigen::Index m);
@@ -289,11 +300,7 @@ void to_phase(const Eigen::MatrixBase<Derived>& data, Eigen::Index c, DataType t
     Eigen::Map<Eigen::VectorXd> v(u.data() + (phase ? 0 : 1), N);
     if (phase) {
         v = data.col(c).template cast<double>();
-        const double x0 = v[0];
-        const double slope = (v[N - 1] - x0) / static_cast<double>(N - 1);
-        v = ((v.array() - x0) - slope * Eigen::ArrayXd::LinSpaced(N, 0.0, static_cast<double>(N - 1))) * rate;
-        // a non-finite sample makes its term NaN, and 0 * NaN is NaN: the sum is 0 exactly when all are finite
-        if (!((v.array() * 0.0).sum() == 0.0)) {
+        if (!detrend_phase(v.data(), N, rate)) {
             v = data.col(c).template cast<double>();  // name the sample as given
             throw_first_non_finite(v.data(), N, c);
         }

@@ -82,6 +82,10 @@ namespace detail {
 /// every tau gets the same type as with 2^17 points.
 constexpr std::size_t kAcfMaxPoints = std::size_t(1) << 14;
 
+/// The lag-1 ACF method needs at least this many decimated points (Riley and Greenhall); with fewer,
+/// the B1 ratio decides.
+constexpr std::int64_t kAcfMinPoints = 30;
+
 /// Lag-1 ACF noise identification of the @p n phase points at @p u decimated by @p m (see the design
 /// note): the decimated points (at most kAcfMaxPoints), less their least-squares quadratic, differenced
 /// until rho < 0.25 or @p dmax times. Each step is one vectorised pass over the points (the lag-1 sums
@@ -157,10 +161,12 @@ int noise_id_rn(double mvar, double ovar, std::int64_t m);
 /// for each averaging factor (all of them at large m) into one pass for all of them.
 constexpr std::int64_t kRnExactPoints = std::int64_t(1) << 16;
 constexpr std::int64_t kRnWindowsPerFactor = 32;
+/// rn_prefix() keeps the running sum at every kRnPrefixBlock-th point.
+constexpr Eigen::Index kRnPrefixBlock = 64;
 
-/// The running sums of the phase at every 64th point, sums[k] = sum_{i < 64 k} u[i] for
-/// k = 0 .. nx / 64 (compensated), which rn_modified_variance() reads for a long record; empty for a
-/// record of at most kRnExactPoints points.
+/// The running sums of the phase at every kRnPrefixBlock-th point, sums[k] = sum_{i < kRnPrefixBlock k}
+/// u[i] for k = 0 .. nx / kRnPrefixBlock (compensated), which rn_modified_variance() reads for a long
+/// record; empty for a record of at most kRnExactPoints points.
 std::vector<double> rn_prefix(const double* u, Eigen::Index nx);
 
 /// The modified Allan variance of the @p nx phase points at @p u at averaging factor @p m for the R(n)
@@ -190,7 +196,7 @@ int identify_noise(const Record& u, std::int64_t m, Statistic s, int fallback = 
                    double oavar = -1.0) {
     const auto nx = static_cast<std::int64_t>(u.size());
     const std::int64_t n_dec = (nx + m - 1) / m;
-    const int a = n_dec >= 30 ? detail::noise_id_acf(u, m, difference_order(s))
+    const int a = n_dec >= detail::kAcfMinPoints ? detail::noise_id_acf(u, m, difference_order(s))
                               : detail::noise_id_b1(u, m, fallback, s != Statistic::adev && s != Statistic::hdev, oavar);
     if (a == fallback) return fallback;
     return std::clamp(a, min_alpha(s), 2);

@@ -60,7 +60,7 @@ TauSpec segment_taus(Statistic s, const std::vector<std::int64_t>& grid, std::in
 
 /// The combination of the design note of the segments' results @p parts (one per segment of @p used).
 SegmentedDeviation combine_segments(Statistic s, const std::vector<DeviationWithConfidence>& parts,
-                                    const std::vector<std::int64_t>& grid, double rate, DataType type, double cl,
+                                    const std::vector<std::int64_t>& grid, double rate, double cl,
                                     std::vector<Segment> used);
 
 }  // namespace detail
@@ -85,7 +85,7 @@ SegmentedDeviation deviation_segments(Statistic s, const Eigen::MatrixBase<Deriv
         parts.push_back(deviation_with_confidence(s, data.middleRows(static_cast<Eigen::Index>(g.begin), len), rate,
                                                   type, detail::segment_taus(s, grid, len, rate, type), cl));
     }
-    return detail::combine_segments(s, parts, grid, rate, type, cl, std::move(used));
+    return detail::combine_segments(s, parts, grid, rate, cl, std::move(used));
 }
 
 /// @brief deviation_segments() of one channel held in a caller's @p buffer (n_samples + 1 doubles:

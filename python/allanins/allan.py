@@ -140,12 +140,8 @@ def _grid_args(taus) -> tuple[str, int, list]:
     return "list", 0, t.tolist()
 
 
-def deviation(statistic: str, data, rate: float = 1.0, data_type: Optional[str] = None,
-              taus: Union[str, int, np.ndarray] = "octave", confidence: Optional[float] = 0.683) -> AllanResult:
-    """Evaluate one statistic; see :func:`oadev` for the parameters."""
-    given = data_type is not None
-    if not given:
-        data_type = "rate"
+def _check_call(rate, data_type, confidence) -> None:
+    """The checks of the arguments that deviation() and deviation_in_place() share."""
     if confidence is not None and (not isinstance(confidence, Real) or isinstance(confidence, bool)
                                    or not 0.0 < confidence < 1.0):
         raise ValueError(f"confidence must be a level in (0, 1) or None, got {shown(confidence)}")
@@ -153,6 +149,15 @@ def deviation(statistic: str, data, rate: float = 1.0, data_type: Optional[str] 
         raise TypeError(f"rate must be a number (Hz), got {type(rate).__name__}")
     if data_type not in _DATA_TYPES:
         raise ValueError(f"data_type must be 'rate', 'increment' or 'phase', got {data_type!r}")
+
+
+def deviation(statistic: str, data, rate: float = 1.0, data_type: Optional[str] = None,
+              taus: Union[str, int, np.ndarray] = "octave", confidence: Optional[float] = 0.683) -> AllanResult:
+    """Evaluate one statistic; see :func:`oadev` for the parameters."""
+    given = data_type is not None
+    if not given:
+        data_type = "rate"
+    _check_call(rate, data_type, confidence)
     arr, one_d = _as_data(data)
     grid, points, tau_list = _grid_args(taus)
     if confidence is None:
@@ -198,13 +203,7 @@ def deviation_in_place(statistic: str, buffer: np.ndarray, rate: float = 1.0, da
     ValueError
         A buffer that is not 1-D, not contiguous, read-only or empty; and what :func:`deviation` refuses.
     """
-    if confidence is not None and (not isinstance(confidence, Real) or isinstance(confidence, bool)
-                                   or not 0.0 < confidence < 1.0):
-        raise ValueError(f"confidence must be a level in (0, 1) or None, got {shown(confidence)}")
-    if not isinstance(rate, Real) or isinstance(rate, bool):
-        raise TypeError(f"rate must be a number (Hz), got {type(rate).__name__}")
-    if data_type not in _DATA_TYPES:
-        raise ValueError(f"data_type must be 'rate', 'increment' or 'phase', got {data_type!r}")
+    _check_call(rate, data_type, confidence)
     if not isinstance(buffer, np.ndarray):
         raise TypeError(f"buffer must be a float64 numpy array (n + 1 elements: element 0 is scratch, elements "
                         f"1..n the samples), got {type(buffer).__name__}")

@@ -68,11 +68,6 @@ _FIELDS = ERROR_SOURCES  # the SensorErrors field of each source has the source'
 _MODES = ("envelope", "covariance")
 
 # Unit conversions (MODEL.md section 2)
-_DEG_PER_SQRT_H = units.DEG_PER_SQRT_H  # deg/sqrt(h) -> rad/sqrt(s)
-_PER_SQRT_H = 1.0 / units.SQRT_HOUR     # x/sqrt(h) -> x/sqrt(s)
-_DEG_PER_H = units.DEG_PER_H            # deg/h -> rad/s
-_ARCMIN = units.ARCMIN
-_ARCSEC = units.ARCSEC
 
 
 def _check_real(value, name: str, positive: bool = False) -> float:
@@ -295,17 +290,17 @@ class SensorErrors(_core.SensorErrors):
         """
         s = cls()
         vec = [
-            ("gyro_arw", arw_deg_per_sqrt_h, "arw_deg_per_sqrt_h", _DEG_PER_SQRT_H),
-            ("accel_vrw", vrw_m_per_s_per_sqrt_h, "vrw_m_per_s_per_sqrt_h", _PER_SQRT_H),
-            ("gyro_bias_instability", gyro_bias_instability_deg_per_h, "gyro_bias_instability_deg_per_h", _DEG_PER_H),
+            ("gyro_arw", arw_deg_per_sqrt_h, "arw_deg_per_sqrt_h", units.DEG_PER_SQRT_H),
+            ("accel_vrw", vrw_m_per_s_per_sqrt_h, "vrw_m_per_s_per_sqrt_h", units.M_PER_S_PER_SQRT_H),
+            ("gyro_bias_instability", gyro_bias_instability_deg_per_h, "gyro_bias_instability_deg_per_h", units.DEG_PER_H),
             ("accel_bias_instability", accel_bias_instability_m_per_s2, "accel_bias_instability_m_per_s2", 1.0),
-            ("gyro_bias", gyro_bias_deg_per_h, "gyro_bias_deg_per_h", _DEG_PER_H),
+            ("gyro_bias", gyro_bias_deg_per_h, "gyro_bias_deg_per_h", units.DEG_PER_H),
             ("accel_bias", accel_bias_m_per_s2, "accel_bias_m_per_s2", 1.0),
-            ("gyro_rrw", gyro_rrw_deg_per_h_per_sqrt_h, "gyro_rrw_deg_per_h_per_sqrt_h", _DEG_PER_H * _PER_SQRT_H),
-            ("accel_rrw", accel_rrw_m_per_s2_per_sqrt_h, "accel_rrw_m_per_s2_per_sqrt_h", _PER_SQRT_H),
+            ("gyro_rrw", gyro_rrw_deg_per_h_per_sqrt_h, "gyro_rrw_deg_per_h_per_sqrt_h", units.DEG_PER_H_PER_SQRT_H),
+            ("accel_rrw", accel_rrw_m_per_s2_per_sqrt_h, "accel_rrw_m_per_s2_per_sqrt_h", units.M_PER_S2_PER_SQRT_H),
             ("gyro_trend", gyro_trend_deg_per_h2, "gyro_trend_deg_per_h2", units.DEG_PER_H2),
             ("accel_trend", accel_trend_m_per_s3, "accel_trend_m_per_s3", 1.0),
-            ("gyro_quantization", gyro_quantization_arcsec, "gyro_quantization_arcsec", _ARCSEC),
+            ("gyro_quantization", gyro_quantization_arcsec, "gyro_quantization_arcsec", units.ARCSEC),
             ("accel_quantization", accel_quantization_m_per_s, "accel_quantization_m_per_s", 1.0),
         ]
         nonneg = {"gyro_arw", "accel_vrw", "gyro_bias_instability", "accel_bias_instability", "gyro_rrw",
@@ -320,8 +315,8 @@ class SensorErrors(_core.SensorErrors):
         for field, value, arg, scale, diag in [
             ("gyro_scale_factor", gyro_scale_factor_percent, "gyro_scale_factor_percent", 0.01, True),
             ("accel_scale_factor", accel_scale_factor_percent, "accel_scale_factor_percent", 0.01, True),
-            ("gyro_misalignment", gyro_misalignment_arcmin, "gyro_misalignment_arcmin", _ARCMIN, False),
-            ("accel_misalignment", accel_misalignment_arcmin, "accel_misalignment_arcmin", _ARCMIN, False),
+            ("gyro_misalignment", gyro_misalignment_arcmin, "gyro_misalignment_arcmin", units.ARCMIN, False),
+            ("accel_misalignment", accel_misalignment_arcmin, "accel_misalignment_arcmin", units.ARCMIN, False),
         ]:
             if value is None:
                 continue

@@ -1662,8 +1662,6 @@ def oadev_segments(data: np.ndarray, segments: Sequence[Tuple[int, int]], rate: 
     from .allan import _as_data
 
     arr, one_d = _as_data(data)
-    if data_type not in ("rate", "increment", "phase"):
-        raise ValueError(f"data_type must be 'rate', 'increment' or 'phase', got {data_type!r}")
     out = _core.deviation_segments("oadev", arr, float(rate), data_type, "octave", 0, [], float(confidence),
                                    _ranges(segments), int(min_length))
     return _segmented(out, rate, data_type, one_d)

@@ -62,6 +62,13 @@ pybind11::array view(const std::vector<T>& v, pybind11::handle owner) {
                                   {static_cast<pybind11::ssize_t>(sizeof(T))}, v.data(), owner));
 }
 
+/// The getter of a read-only array property: a view() of the member @p field of the bound C++ object,
+/// kept alive by that object.
+template <typename Class, typename Member>
+auto array_field(Member Class::*field) {
+    return [field](pybind11::object self) -> pybind11::array { return view(self.cast<const Class&>().*field, self); };
+}
+
 void bind_results(pybind11::module_& m);
 void bind_allan(pybind11::module_& m);
 void bind_noise(pybind11::module_& m);

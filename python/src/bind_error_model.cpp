@@ -369,11 +369,11 @@ void bind_error_model(py::module_& m) {
         .def_property_readonly("model", [](const Propagationd& p) {
             return std::string(p.model == ErrorModel::local_level ? "local_level" : "article");
         })
-        .def_property_readonly("t", [](py::object self) { return view(self.cast<const Propagationd&>().t, self); },
+        .def_property_readonly("t", array_field(&Propagationd::t),
                                "output times since start (n,), s")
-        .def_property_readonly("x", [](py::object self) { return view(self.cast<const Propagationd&>().x, self); },
+        .def_property_readonly("x", array_field(&Propagationd::x),
                                "states (n, 9): dV m/s, dS m, dalpha rad (envelope: signed; covariance: 1-sigma)")
-        .def_property_readonly("P_end", [](py::object self) { return view(self.cast<const Propagationd&>().P_end, self); },
+        .def_property_readonly("P_end", array_field(&Propagationd::P_end),
                                "the 9 x 9 covariance at the last time (envelope: x x^T)");
     m.def(
         "propagate",
@@ -404,7 +404,7 @@ void bind_error_model(py::module_& m) {
                              "Each non-zero source's own contribution at chosen times (C++ allanins::ErrorBudget);\n"
                              "read-only numpy fields. Propagation.budget() wraps it.")
         .def_property_readonly("mode", [mode_name](const ErrorBudgetd& b) { return mode_name(b.mode); })
-        .def_property_readonly("times", [](py::object self) { return view(self.cast<const ErrorBudgetd&>().times, self); })
+        .def_property_readonly("times", array_field(&ErrorBudgetd::times))
         .def_property_readonly("sources", [](const ErrorBudgetd& b) {
             std::vector<std::string> names;
             for (ErrorSource src : b.sources) names.emplace_back(error_source_name(src));
@@ -415,9 +415,9 @@ void bind_error_model(py::module_& m) {
             for (const auto& c : self.cast<const ErrorBudgetd&>().contribution) out.append(view(c, self));
             return out;
         }, "per source: times x 9")
-        .def_property_readonly("sum", [](py::object self) { return view(self.cast<const ErrorBudgetd&>().sum, self); })
-        .def_property_readonly("rss", [](py::object self) { return view(self.cast<const ErrorBudgetd&>().rss, self); })
-        .def_property_readonly("total", [](py::object self) { return view(self.cast<const ErrorBudgetd&>().total, self); });
+        .def_property_readonly("sum", array_field(&ErrorBudgetd::sum))
+        .def_property_readonly("rss", array_field(&ErrorBudgetd::rss))
+        .def_property_readonly("total", array_field(&ErrorBudgetd::total));
     py::class_<ErrorAllowanced>(m, "ErrorAllowance",
                                 "How far each source may grow for a position-error limit (C++ allanins::ErrorAllowance).")
         .def_property_readonly("mode", [mode_name](const ErrorAllowanced& a) { return mode_name(a.mode); })
@@ -429,14 +429,14 @@ void bind_error_model(py::module_& m) {
             for (ErrorSource src : a.sources) names.emplace_back(error_source_name(src));
             return names;
         })
-        .def_property_readonly("factor", [](py::object self) { return view(self.cast<const ErrorAllowanced&>().factor, self); })
+        .def_property_readonly("factor", array_field(&ErrorAllowanced::factor))
         .def_readonly("common_factor", &ErrorAllowanced::common_factor);
     py::class_<MonteCarloResultd>(m, "MonteCarloResult", "Monte Carlo summary (C++ allanins::MonteCarloResult).")
-        .def_property_readonly("times", [](py::object self) { return view(self.cast<const MonteCarloResultd&>().times, self); })
-        .def_property_readonly("mean", [](py::object self) { return view(self.cast<const MonteCarloResultd&>().mean, self); })
-        .def_property_readonly("sigma", [](py::object self) { return view(self.cast<const MonteCarloResultd&>().sigma, self); })
+        .def_property_readonly("times", array_field(&MonteCarloResultd::times))
+        .def_property_readonly("mean", array_field(&MonteCarloResultd::mean))
+        .def_property_readonly("sigma", array_field(&MonteCarloResultd::sigma))
         .def_property_readonly("final_states",
-                               [](py::object self) { return view(self.cast<const MonteCarloResultd&>().final_states, self); })
+                               array_field(&MonteCarloResultd::final_states))
         .def_readonly("runs", &MonteCarloResultd::runs);
     m.def(
         "error_budget",

@@ -89,7 +89,7 @@ void bind_noise(py::module_& m) {
         .def_readonly("weight_sd", &NoiseComponent::weight_sd, "1-sigma of weight")
         .def_readonly("shape_sd", &NoiseComponent::shape_sd, "1-sigma of shape");
     py::class_<NoiseModel>(m, "NoiseModel", "One channel's noise model: power-law weights and components.")
-        .def_property_readonly("power", [](py::object self) { return view(self.cast<const NoiseModel&>().power, self); },
+        .def_property_readonly("power", array_field(&NoiseModel::power),
                                "the weights Q^2, N^2, B_flicker^2, K^2, R^2 (5,)")
         .def_readonly("components", &NoiseModel::components);
     py::class_<FitQuality>(m, "FitQuality", "How well one channel's fitted model follows its curve.")
@@ -107,15 +107,15 @@ void bind_noise(py::module_& m) {
     py::class_<NoiseCoefficients>(m, "NoiseCoefficients",
                                   "Noise coefficients per channel (C++ allanins::NoiseCoefficients), SI, C x 5\n"
                                   "(Q, N, B, K, R); read-only numpy fields. allanins.fit_noise() wraps it.")
-        .def_property_readonly("value", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().value, self); },
+        .def_property_readonly("value", array_field(&NoiseCoefficients::value),
                                "estimate where resolved, upper bound where not (C, 5)")
-        .def_property_readonly("sigma", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().sigma, self); },
+        .def_property_readonly("sigma", array_field(&NoiseCoefficients::sigma),
                                "1-sigma uncertainty (C, 5)")
-        .def_property_readonly("resolved", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().resolved, self); },
+        .def_property_readonly("resolved", array_field(&NoiseCoefficients::resolved),
                                "whether the data determine each term (C, 5), bool")
-        .def_property_readonly("squared", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().squared, self); },
+        .def_property_readonly("squared", array_field(&NoiseCoefficients::squared),
                                "fit only: the power-law weights (C, 5)")
-        .def_property_readonly("squared_sd", [](py::object self) { return view(self.cast<const NoiseCoefficients&>().squared_sd, self); },
+        .def_property_readonly("squared_sd", array_field(&NoiseCoefficients::squared_sd),
                                "fit only: their standard deviations (C, 5)")
         .def_readonly("fitted", &NoiseCoefficients::fitted, "True for fit_noise(), False for read_slopes()")
         .def_readonly("models", &NoiseCoefficients::models, "per channel: the model behind the values")

@@ -25,24 +25,24 @@ void bind_results(py::module_& m) {
                                "'oadev', 'adev', 'mdev', 'tdev', 'hdev' or 'ohdev'")
         .def_readonly("tau0", &AllanResult::tau0, "sample period, s")
         .def_readonly("n_phase", &AllanResult::n_phase, "phase points per channel")
-        .def_property_readonly("m", [](py::object self) { return view(self.cast<const AllanResult&>().m, self); },
+        .def_property_readonly("m", array_field(&AllanResult::m),
                                "averaging factors (M,), int64")
-        .def_property_readonly("taus", [](py::object self) { return view(self.cast<const AllanResult&>().taus, self); },
+        .def_property_readonly("taus", array_field(&AllanResult::taus),
                                "averaging times (M,), s")
-        .def_property_readonly("dev", [](py::object self) { return view(self.cast<const AllanResult&>().dev, self); },
+        .def_property_readonly("dev", array_field(&AllanResult::dev),
                                "deviations (M, C), in the units of the rate input (tdev: of its integral)")
-        .def_property_readonly("n", [](py::object self) { return view(self.cast<const AllanResult&>().n, self); },
+        .def_property_readonly("n", array_field(&AllanResult::n),
                                "terms of each point (M, C), int64");
     py::class_<ConfidenceResult>(m, "ConfidenceResult",
                                  "Confidence intervals of one AllanResult (C++ allanins::ConfidenceResult).")
         .def_readonly("confidence", &ConfidenceResult::confidence, "two-sided confidence level")
-        .def_property_readonly("edf", [](py::object self) { return view(self.cast<const ConfidenceResult&>().edf, self); },
+        .def_property_readonly("edf", array_field(&ConfidenceResult::edf),
                                "equivalent degrees of freedom (M, C)")
-        .def_property_readonly("dev_lo", [](py::object self) { return view(self.cast<const ConfidenceResult&>().dev_lo, self); },
+        .def_property_readonly("dev_lo", array_field(&ConfidenceResult::dev_lo),
                                "lower bounds (M, C)")
-        .def_property_readonly("dev_hi", [](py::object self) { return view(self.cast<const ConfidenceResult&>().dev_hi, self); },
+        .def_property_readonly("dev_hi", array_field(&ConfidenceResult::dev_hi),
                                "upper bounds (M, C)")
-        .def_property_readonly("alpha", [](py::object self) { return view(self.cast<const ConfidenceResult&>().alpha, self); },
+        .def_property_readonly("alpha", array_field(&ConfidenceResult::alpha),
                                "noise type used at each point (M, C), int32 (S_y ~ f^alpha)");
     py::class_<DeviationWithConfidence>(m, "DeviationWithConfidence", "A statistic and its intervals.")
         .def_readonly("result", &DeviationWithConfidence::result)

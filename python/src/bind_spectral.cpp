@@ -80,9 +80,9 @@ PsdResult psd_py(const Eigen::Ref<const RowMatrix<Scalar>>& data, double rate, E
 
 void bind_spectral(py::module_& m) {
     py::class_<PsdResult>(m, "PsdResult", "Welch's one-sided PSD (C++ allanins::PsdResult); read-only numpy fields.")
-        .def_property_readonly("freq", [](py::object self) { return view(self.cast<const PsdResult&>().freq, self); },
+        .def_property_readonly("freq", array_field(&PsdResult::freq),
                                "frequencies (F,), Hz")
-        .def_property_readonly("psd", [](py::object self) { return view(self.cast<const PsdResult&>().psd, self); },
+        .def_property_readonly("psd", array_field(&PsdResult::psd),
                                "one-sided PSD (F, C), units^2/Hz")
         .def_readonly("segment_length", &PsdResult::segment_length, "L, samples")
         .def_readonly("segments", &PsdResult::segments, "averaged segments")

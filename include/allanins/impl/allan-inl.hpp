@@ -62,13 +62,9 @@ ALLANINS_INLINE PhaseView phase_in_place(double* buffer, Eigen::Index n_samples,
         integrate(x, N, 0, type == DataType::increment ? rate : 1.0, buffer);
         return {buffer, static_cast<std::size_t>(N + 1)};
     }
-    Eigen::Map<Eigen::VectorXd> v(x, N);
     // checked before the samples are overwritten, so that the error names the sample as given
-    if (!((v.array() * 0.0).sum() == 0.0)) throw_first_non_finite(x, N, 0);
-    const double x0 = v[0];
-    const double slope = (v[N - 1] - x0) / static_cast<double>(N - 1);
-    v = ((v.array() - x0) - slope * Eigen::ArrayXd::LinSpaced(N, 0.0, static_cast<double>(N - 1))) * rate;
-    ALLANINS_CHECK((v.array() * 0.0).sum() == 0.0,
+    if (!((Eigen::Map<const Eigen::ArrayXd>(x, N) * 0.0).sum() == 0.0)) throw_first_non_finite(x, N, 0);
+    ALLANINS_CHECK(detrend_phase(x, N, rate),
                    "the phase samples of channel 0 are too large to be detrended in double precision");
     return {x, static_cast<std::size_t>(N)};
 }

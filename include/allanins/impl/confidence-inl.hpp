@@ -102,7 +102,7 @@ namespace detail {
 ALLANINS_INLINE std::vector<double> rn_prefix(const double* u, Eigen::Index nx) {
     std::vector<double> sums;
     if (nx <= kRnExactPoints) return sums;
-    constexpr Eigen::Index kBlock = 64;
+    constexpr Eigen::Index kBlock = kRnPrefixBlock;
     const Eigen::Index blocks = nx / kBlock;
     sums.resize(static_cast<std::size_t>(blocks + 1));
     sums[0] = 0.0;
@@ -127,11 +127,11 @@ ALLANINS_INLINE double rn_modified_variance(const double* u, Eigen::Index nx, st
     const double md = static_cast<double>(m);
     if (nx <= kRnExactPoints || prefix.empty())
         return sum_sq_mod(u, nx, mm) / (2.0 * md * md * md * md * static_cast<double>(n_mod));
-    ALLANINS_ASSERT(static_cast<Eigen::Index>(prefix.size()) == nx / 64 + 1);
+    ALLANINS_ASSERT(static_cast<Eigen::Index>(prefix.size()) == nx / kRnPrefixBlock + 1);
     auto running = [u, &prefix](Eigen::Index p) {  // sum_{i < p} u[i]
-        const Eigen::Index k = p / 64;
+        const Eigen::Index k = p / kRnPrefixBlock;
         double v = prefix[static_cast<std::size_t>(k)];
-        for (Eigen::Index i = k * 64; i < p; ++i) v += u[i];
+        for (Eigen::Index i = k * kRnPrefixBlock; i < p; ++i) v += u[i];
         return v;
     };
     const Eigen::Index b = std::max<Eigen::Index>(1, mm / kRnWindowsPerFactor);
@@ -211,7 +211,7 @@ ALLANINS_INLINE void identify_from_phase(const AllanResult& r, PhaseView u, Eige
         const std::int64_t m = r.m[static_cast<std::size_t>(k)];
         // -100 marks "too short": resolved below from the previous tau
         const double hint = s == Statistic::oadev ? r.dev(k, c) * r.dev(k, c) : -1.0;
-        if ((nx + m - 1) / m >= 30) {
+        if ((nx + m - 1) / m >= kAcfMinPoints) {
             b1[static_cast<std::size_t>(k)].alpha = noise_id_acf(u, m, difference_order(s));
         } else {
             b1[static_cast<std::size_t>(k)] =

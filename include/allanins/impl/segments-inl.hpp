@@ -59,7 +59,7 @@ ALLANINS_INLINE TauSpec segment_taus(Statistic s, const std::vector<std::int64_t
 
 ALLANINS_INLINE SegmentedDeviation combine_segments(Statistic s, const std::vector<DeviationWithConfidence>& parts,
                                                     const std::vector<std::int64_t>& grid, double rate,
-                                                    DataType type, double cl, std::vector<Segment> used) {
+                                                    double cl, std::vector<Segment> used) {
     ALLANINS_ASSERT(!parts.empty() && parts.size() == used.size());
     const auto M = static_cast<Eigen::Index>(grid.size());
     const Eigen::Index C = parts.front().result.dev.cols();
@@ -96,7 +96,6 @@ ALLANINS_INLINE SegmentedDeviation combine_segments(Statistic s, const std::vect
             }
         }
     }
-    (void)type;
     r.dev.resize(M, C);
     ci.confidence = cl;
     ci.edf = edf;
@@ -127,7 +126,7 @@ ALLANINS_INLINE SegmentedDeviation deviation_segments_in_place(Statistic s, doub
         parts.push_back(deviation_with_confidence_in_place(s, buffer + g.begin, len, rate, type,
                                                            detail::segment_taus(s, grid, len, rate, type), cl));
     }
-    return detail::combine_segments(s, parts, grid, rate, type, cl, std::move(used));
+    return detail::combine_segments(s, parts, grid, rate, cl, std::move(used));
 }
 
 }  // namespace allanins
