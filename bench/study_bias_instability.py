@@ -61,12 +61,13 @@ def main() -> int:
 
     ml = np.zeros((args.seeds, 3))
     fit_val = np.zeros((args.seeds, 3))
+    fit_sd = np.zeros((args.seeds, 3))
     fit_res = np.zeros((args.seeds, 3), dtype=bool)
     t0 = time.perf_counter()
     for s in range(args.seeds):
         y = allanins.synthesize(n, args.rate, N=N, B=B, seed=1000 + s)
         fit = allanins.fit_noise(allanins.oadev(y, rate=args.rate), sensors="gyro")
-        fit_val[s], fit_res[s] = fit.B, fit.resolved.B
+        fit_val[s], fit_sd[s], fit_res[s] = fit.B, fit.sigma.B, fit.resolved.B
         ml[s] = [whittle_b(y[:, c], args.rate, N[c], B[c]) for c in range(3)]
     elapsed = time.perf_counter() - t0
 
@@ -74,7 +75,7 @@ def main() -> int:
     # the ML estimate of B can run to 0 on a record where flicker barely shows, so its spread is given
     # as half the width of the central 68 % of ln(B_ML / B), which a normal law would put at 1 sd
     print(f"{'':8} {'CRB sd(lnB)':>11} {'ML 68%/2':>10} {'ML <25%':>8} {'fit resolved':>12} "
-          f"{'fit res. <25%':>13} {'bound holds':>11} {'median bound':>12} {'T for 25% 1sd':>13} {'T for 25% 2sd':>13}")
+          f"{'fit res. <25%':>13} {'value holds':>11} {'95% bound holds':>15} {'median 95% bound':>16} {'T for 25% 1sd':>13} {'T for 25% 2sd':>13}")
     notes = []
     for c, name in enumerate(names):
         crb = allanins.bias_instability_precision(N[c], B[c], rate=args.rate, duration=n / args.rate)
@@ -88,12 +89,15 @@ def main() -> int:
             notes.append(f"{name}: resolved fits, B / truth: median {np.median(r):.3f}, 68 % half-width of "
                          f"ln(B / truth) {0.5 * np.diff(np.percentile(np.log(r), [15.865, 84.135]))[0]:.3f}")
         unres = ~res
+        # an unresolved B: its value is the model's lowest (an upper bound in expectation), and value +
+        # 1.645 sigma its 95 % bound
         holds = f"{np.mean(fit_val[unres, c] >= B[c]):.0%}" if unres.any() else "-"
-        median_bound = f"{np.median(fit_val[unres, c] / B[c]):.2f}x" if unres.any() else "-"
+        holds95 = f"{np.mean(fit_val[unres, c] + 1.645 * fit_sd[unres, c] >= B[c]):.0%}" if unres.any() else "-"
+        median_bound = f"{np.median((fit_val[unres, c] + 1.645 * fit_sd[unres, c]) / B[c]):.2f}x" if unres.any() else "-"
         t1 = allanins.bias_instability_record_length(N[c], B[c], rate=args.rate, precision=0.25) / 3600.0
         t2 = allanins.bias_instability_record_length(N[c], B[c], rate=args.rate, precision=0.125) / 3600.0
         print(f"{name:8} {crb:11.3f} {half68:10.3f} {within_ml:8.0%} {np.mean(res):12.0%} "
-              f"{within_fit:13.0%} {holds:>11} {median_bound:>12} {t1:12.0f}h {t2:12.0f}h")
+              f"{within_fit:13.0%} {holds:>11} {holds95:>15} {median_bound:>16} {t1:12.0f}h {t2:12.0f}h")
     for line in notes:
         print(line)
     return 0

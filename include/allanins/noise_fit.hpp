@@ -132,7 +132,25 @@
 ///   all) is 4 %. 3/4, not the 1/2 that (a) allows white noise at the end of the range: ADIS16405
 ///   session 1's gz floor (tests/python/test_realdata.py) is 44 % flicker, the rest white noise and K.
 ///   kResolveZ = 2.5, not 2: ln B from a few flicker bins has a heavy upper tail, and at 2 the 24 h
-///   Table 2 gyros were "resolved" at 1.9 x their B in 5 % of records. Where the curve still falls at the
+///   Table 2 gyros were "resolved" at 1.9 x their B in 5 % of records. (f) The floor must be pinned
+///   whatever makes it: where the likelihood does not reject a Gauss-Markov process in flicker's place
+///   (K and R free; its deviance at most kResolveDeviance x kLongTauInflation above the fit's), with
+///   s = the fit's relative 1-sigma of the floor, s_alt the alternative's (delta method at its own
+///   floor) and d = |ln(B_alt / B)|, B stays resolved only if sqrt(max(s, s_alt)^2 + d^2) <
+///   kBiasResolvedRelSd; B's 1-sigma, resolved or not, is then sqrt((1 - w) s^2 + w (s_alt^2 + d^2)),
+///   w the alternative's BIC weight 1 / (1 + exp(dBIC / 2)) (the spread about B under the average of
+///   the two models), never below s (an unresolved B's bound is raised to the curve's as below). On the
+///   records of white noise, one or two Gauss-Markov processes and K (bench/coverage_fit.py), B was
+///   "resolved" in 20 and 52 of 100 records at 1.2-1.8 x the true floor with a claimed 1-sigma of
+///   9-12 % (68 % coverage 0.10 and 0.06): the fit had read the process's falling tail and a high last
+///   point as a flat flicker floor, and the process, in flicker's place, fits as well (often better).
+///   With (f) they are 2 and 2 of 100. The cost falls on short flicker floors, which a process can
+///   imitate over a decade: the Table 2 accelerometers' 4 h records keep B in 260 of 300
+///   channel-records (292 before, 68 % coverage 0.70 -> 0.73), the 24 h ones in 300 of 300, the 30 min
+///   records of tests/python/test_fit_hidden_floor.py without K in 24 of 60 (42 before), the rest
+///   unresolved with upper bounds that hold; ADIS16405 session 1 keeps all five (session 11;
+///   bench/README_fit.md). No threshold is new: the likelihood's and the resolution's own.
+///   Where the curve still falls at the
 ///   end of the supported range, the floor is beyond it: B is then the model's value there, an upper
 ///   bound on the floor (in expectation, like read_slopes' bounds), with its 1-sigma, so that
 ///   value + 1.645 sigma is a 95 % upper bound. That 1-sigma is raised, where needed, until the bound
@@ -266,6 +284,9 @@ constexpr double kRunLevel = 0.05;
 /// Largest |log-log slope| of the fitted model's deviation at its floor for B to count as resolved: at
 /// -1/4, white noise still makes half of the variance there.
 constexpr double kFloorSlopeTolerance = 0.25;
+
+/// Largest relative 1-sigma of a resolved B (its square above 2 sigma).
+constexpr double kBiasResolvedRelSd = 0.25;
 
 /// Smallest EDF of the points over which the fitted model's floor (B) is sought.
 constexpr double kFloorMinEdf = 5.0;

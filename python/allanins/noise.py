@@ -314,7 +314,8 @@ class NoiseCoefficients(_core.NoiseCoefficients):
         head = ("fit_noise (composite model, model-error weights)" if self.method == "fit"
                 else "read_slopes (the article's reading)")
         lines = [f"{head}: value +- 1 sigma; '<' marks a term the data do not resolve "
-                 + ("(Q, K, R: one-sided 95 % bound; B: the floor is not reached, the model's lowest value)"
+                 + ("(Q, K, R: one-sided 95 % bound; B: the floor is not reached or not pinned, the model's "
+                    "lowest value, + 1.645 sigma its 95 % bound)"
                     if self.method == "fit" else "(smallest value the curve allows)")]
         rows = []
         resolved = self.resolved_matrix

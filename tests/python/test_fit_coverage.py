@@ -68,16 +68,29 @@ def test_coverage_on_a_few_seeds():
 
 
 @needs_synthesis
+def test_a_gauss_markov_floor_is_not_read_as_flicker():
+    # white noise, one or two Gauss-Markov processes and K, no flicker: the fit once read the processes'
+    # falling tail and a high last point as a flat flicker floor, and called B resolved in 11 of these 40
+    # channel-records (20 and 52 of 100 over seeds 1000-1099) at 1.2-1.8 x the true floor with a claimed
+    # 1-sigma of 9-12 %. A process in flicker's place fits those curves as well, and B is resolved only
+    # where the floor is pinned under both models (noise_fit.hpp, rule (f)); the upper bounds hold.
+    seeds = range(2000, 2020)
+    rows = [w for case in ("one Gauss-Markov", "two Gauss-Markov") for w in coverage_fit.run_case(case, seeds, None)]
+    assert sum(w["B_res"] for w in rows) <= 2
+    unresolved = [w for w in rows if not w["B_res"]]
+    holds = sum(w["B_true"] <= w["B"] + coverage_fit.Z95_ONE_SIDED * w["sB"] for w in unresolved)
+    assert holds >= 0.9 * len(unresolved), (holds, len(unresolved))
+
+
+@needs_synthesis
 @pytest.mark.slow
 def test_coverage_over_100_seeds():
-    # the bench table (bench/README_fit.md): per case, the targets within three binomial sd. Known
-    # misses, left out of the coverage check and reported there: B of the Gauss-Markov records (B is
-    # called resolved where the fitted floor comes out high; bench/README_fit.md); their false
-    # "resolved" and spurious counts are checked all the same.
+    # the bench table (bench/README_fit.md): per case, the targets within three binomial sd (B's coverage
+    # where it is resolved in 10 records or more: on the Gauss-Markov records it is resolved in 2 of 100)
     seeds = range(1000, 1100)
-    known = {"one Gauss-Markov": ("N",), "two Gauss-Markov": ("N",)}
     for case in coverage_fit.CASES:
         rows = coverage_fit.run_case(case, seeds, None)
         spurious_limit = 0.05 * len(rows) + 3.0 * math.sqrt(0.05 * 0.95 * len(rows))
-        _check(rows, spurious_at_most=spurious_limit, terms=known.get(case, ("N", "B")),
-               false_resolved_at_most=0.01 * len(rows))
+        _check(rows, spurious_at_most=spurious_limit, false_resolved_at_most=0.01 * len(rows))
+        if case in ("one Gauss-Markov", "two Gauss-Markov"):
+            assert sum(w["B_res"] for w in rows) <= 5

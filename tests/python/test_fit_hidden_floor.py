@@ -57,16 +57,21 @@ def test_b_hidden_by_k_is_an_upper_bound_that_holds_the_truth():
 
 @needs_synthesis
 def test_b_is_still_resolved_where_k_is_absent():
-    # the same record without K: the flicker floor shows from about 40 s (bound 0.13), and B is resolved
-    # in most channel-records. B as the fit defines it is the true curve's floor over the supported range
-    # / 0.6643, for white noise and flicker the curve at the fitted floor's tau (test_noise.py); where
-    # resolved, its interval holds it (at 3 sigma: ln B from a few flicker bins has a heavy upper tail)
+    # the same record without K: the flicker floor shows from about 40 s (bound 0.13). B as the fit
+    # defines it is the true curve's floor over the supported range / 0.6643, for white noise and flicker
+    # the curve at the fitted floor's tau (test_noise.py). Where resolved, its interval holds it (at 3
+    # sigma: ln B from a few flicker bins has a heavy upper tail); where not, its 95 % upper bound does.
+    # The floor spans about a decade (40-330 s), over which a Gauss-Markov process in flicker's place fits
+    # as well in most records, and B is resolved only where the floor is pinned under both models
+    # (noise_fit.hpp, rule (f)): over seeds 1-20, 24 of 60 channel-records (42 before that rule)
     resolved = 0
     for fit in fits(0.0, range(1, 5)):
         for c in range(3):
+            tau = fit.quality[c].floor_tau
+            b_floor = math.sqrt(N ** 2 / tau + (FLOOR * B) ** 2) / FLOOR
             if fit.resolved.B[c]:
                 resolved += 1
-                tau = fit.quality[c].floor_tau
-                b_floor = math.sqrt(N ** 2 / tau + (FLOOR * B) ** 2) / FLOOR
                 assert abs(fit.B[c] - b_floor) <= 3.0 * fit.sigma.B[c], (fit.B[c] / b_floor, fit.sigma.B[c] / fit.B[c])
-    assert resolved >= 8
+            else:
+                assert B <= fit.B[c] + 1.645 * fit.sigma.B[c]
+    assert resolved >= 3

@@ -149,11 +149,15 @@ def test_gyro_bias_instability_is_not_resolved_by_4h(table2_4h):
 @pytest.mark.slow
 @needs_synthesis
 def test_coverage_of_the_68_percent_intervals_over_100_seeds():
-    # 1 h records instead of 4 h keep this at about 20 s: the accelerometer floors (about 90 s) and the
-    # -1/2 slopes are resolved at 1 h as at 4 h, and the intervals' calibration is what is tested
-    # (bench/README_fit.md gives the same check on 4 h records).
+    # 1 h records, where the accelerometer floors (from about 90 s) span little more than a decade: N's
+    # intervals cover as designed; B is resolved in only some records (28-38 of 100 per channel since
+    # rule (f) of noise_fit.hpp; 58-71 before it), and where it is, its intervals do not claim more than
+    # the record holds (68 % coverage 0.75-0.84: the Cramer-Rao floor and the Gauss-Markov alternative
+    # widen them on the records selected), while an unresolved B's 95 % upper bound holds the truth.
+    # bench/coverage_fit.py gives the issue's table on 4 h and 24 h records.
     rate, n, seeds = 100.0, 360_000, 100
-    hit_n, hit_b = np.zeros(6), np.zeros(3)
+    hit_n, hit_b, hit_b95 = np.zeros(6), np.zeros(3), np.zeros(3)
+    resolved, bound_holds = np.zeros(3), np.zeros(3)
     for s in range(seeds):
         y = allanins.synthesize(n, rate, N=N_TRUE, B=B_TRUE, seed=1000 + s)
         f = allanins.fit_noise(allanins.oadev(y, rate))
@@ -162,11 +166,20 @@ def test_coverage_of_the_68_percent_intervals_over_100_seeds():
         # true curve at the fitted floor's tau (the end of the range), written out here
         tau_f = np.array([f.quality[c].floor_tau for c in range(3)])
         b_floor = true_floor_b(N_TRUE[:3], B_TRUE[:3], tau_f)
-        hit_b += (np.abs(f.B[:3] - b_floor) <= f.sigma.B[:3]) & f.resolved.B[:3]
-    cov_n, cov_b = hit_n / seeds, hit_b / seeds
-    print(f"\ncoverage N {np.round(cov_n, 2)}  B (accels) {np.round(cov_b, 2)}")
+        res = f.resolved.B[:3]
+        resolved += res
+        hit_b += (np.abs(f.B[:3] - b_floor) <= f.sigma.B[:3]) & res
+        hit_b95 += (np.abs(f.B[:3] - b_floor) <= 1.96 * f.sigma.B[:3]) & res
+        bound_holds += (B_TRUE[:3] <= f.B[:3] + 1.645 * f.sigma.B[:3]) & ~res
+    cov_n, cov_b, cov_b95 = hit_n / seeds, hit_b / resolved, hit_b95 / resolved
+    bound = bound_holds / (seeds - resolved)
+    print(f"\ncoverage N {np.round(cov_n, 2)}  B resolved {resolved} 68 % {np.round(cov_b, 2)} "
+          f"95 % {np.round(cov_b95, 2)}  bound {np.round(bound, 2)}")
     assert np.all((cov_n >= 0.55) & (cov_n <= 0.80)), cov_n
-    assert np.all((cov_b >= 0.55) & (cov_b <= 0.80)), cov_b
+    assert np.all(resolved >= 15), resolved
+    assert np.all((cov_b >= 0.55) & (cov_b <= 0.92)), cov_b
+    assert np.all(cov_b95 >= 0.88), cov_b95
+    assert np.all(bound >= 0.9), bound
 
 
 @needs_synthesis
@@ -203,9 +216,13 @@ def test_24h_at_10hz_gyro_bias_instability():
 @needs_synthesis
 def test_gyro_bias_instability_resolved_where_the_record_holds_it():
     # The record the bound asks for gyro y's B to 12.5 % at 1 sigma (25 % at 2 sigma): about 345 h at
-    # 10 Hz. There the fit resolves B on all three gyros, within 25 %, and its 1-sigma uncertainty is
-    # close to the bound (it is nearly efficient, and honest about it). Over 20 seeds of this record
-    # (bench/study_bias_instability.py --hours 345 --seeds 20) every fit resolved B within 25 %.
+    # 10 Hz. The bound is that of the flicker model; the floors start at 2.4 h (z), 2.9 h (x) and 7.5 h
+    # (y) and the points with 5 EDF or more end near 58 h, so a Gauss-Markov process in flicker's place
+    # still fits gyro y's floor, and the fit resolves B only where the floor is pinned under both
+    # (noise_fit.hpp, rule (f)). Over seeds 20181-20186 B was resolved on 9 of 18 gyros (14 before that
+    # rule, gyro y on 1 of 6), every one within 15 % of its truth with a 1-sigma of 1.0-1.3 times the
+    # bound. On this seed: gyros x and z resolved, nearly efficient and honest about it; gyro y an upper
+    # bound that holds the truth.
     hours = allanins.bias_instability_record_length(N_TRUE[4], B_TRUE[4], rate=10.0, precision=0.125) / 3600.0
     assert 300.0 < hours < 400.0
     n = int(hours * 3600.0 * 10.0)
@@ -214,6 +231,9 @@ def test_gyro_bias_instability_resolved_where_the_record_holds_it():
     print("\n%.0f h at 10 Hz\n" % hours + fit.table(channels=["gyro x", "gyro y", "gyro z"]))
     for c in range(3):
         crb = allanins.bias_instability_precision(N_TRUE[3 + c], B_TRUE[3 + c], rate=10.0, duration=n / 10.0)
-        assert fit.resolved.B[c]
+        if c != 1:
+            assert fit.resolved.B[c]
+            assert abs(fit.B[c] / B_TRUE[3 + c] - 1.0) < 0.25
+            assert 0.8 * crb < fit.sigma.B[c] / fit.B[c] < 1.6 * crb
         assert abs(fit.B[c] / B_TRUE[3 + c] - 1.0) < 0.25
-        assert 0.8 * crb < fit.sigma.B[c] / fit.B[c] < 1.6 * crb
+        assert fit.B[c] + 1.645 * fit.sigma.B[c] >= B_TRUE[3 + c]

@@ -2,6 +2,8 @@
 // The definitions of noise_fit.hpp: included by that header in the header-only mode
 // (ALLANINS_HEADER_ONLY), compiled once into liballanins otherwise (src/noise_fit.cpp).
 
+#include <tuple>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
@@ -496,6 +498,71 @@ inline bool likelihood_pins(const FitPoints& d, const Fit& fit, const std::vecto
     return true;
 }
 
+/// The lowest value of @p f's model over [lo, hi] and its tau: a grid of 40 points per decade, then a
+/// ternary search between the grid neighbours of the lowest.
+inline std::pair<double, double> model_floor(const Fit& f, double lo, double hi) {
+    double tmin = lo, vmin = f.model(lo);
+    const int grid = std::max(2, static_cast<int>(std::ceil(std::log10(hi / lo) * 40.0)));
+    for (int i = 1; i <= grid; ++i) {
+        const double t = lo * std::pow(hi / lo, static_cast<double>(i) / grid);
+        const double v = f.model(t);
+        if (v < vmin) {
+            vmin = v;
+            tmin = t;
+        }
+    }
+    double a = std::max(lo, tmin / std::pow(hi / lo, 1.0 / grid)), b = std::min(hi, tmin * std::pow(hi / lo, 1.0 / grid));
+    for (int it = 0; it < 40; ++it) {
+        const double x1 = a * std::pow(b / a, 1.0 / 3.0), x2 = a * std::pow(b / a, 2.0 / 3.0);
+        if (f.model(x1) < f.model(x2))
+            b = x2;
+        else
+            a = x1;
+    }
+    const double t = std::sqrt(a * b), v = f.model(t);
+    if (v < vmin) return {v, t};
+    return {vmin, tmin};
+}
+
+/// The best fit of @p fit's points with the flicker term replaced by one more Gauss-Markov process (its
+/// correlation time on shape_grid(), then refined) and K and R free: the alternative that makes a floor
+/// without flicker.
+inline Fit flicker_alternative(const FitPoints& d, const Fit& fit, double tau0, int iterations) {
+    std::array<bool, kNoiseTerms> allowed = fit.allowed;
+    allowed[2] = false;
+    allowed[3] = allowed[4] = true;
+    const auto grid = shape_grid(ComponentKind::gauss_markov, d.tau[static_cast<std::size_t>(fit.k0)], d.tau.back(), tau0);
+    Fit best;
+    double tbest = 0.0;
+    auto eval = [&](double T) {
+        auto shapes = fit.shapes;
+        shapes.push_back({ComponentKind::gauss_markov, T});
+        return irls(d, fit.k0, shapes, allowed, iterations);
+    };
+    for (double T : grid) {
+        Fit f = eval(T);
+        if (f.ok && f.deviance < best.deviance) {
+            best = std::move(f);
+            tbest = T;
+        }
+    }
+    if (!best.ok || grid.size() < 2) return best;
+    const double step = std::log(grid[1] / grid[0]);
+    double a = std::log(tbest) - step, b = std::log(tbest) + step;
+    for (int it = 0; it < 12; ++it) {
+        const double x1 = a + (b - a) / 3.0, x2 = b - (b - a) / 3.0;
+        Fit f1 = eval(std::exp(x1)), f2 = eval(std::exp(x2));
+        if (f1.ok && f1.deviance < best.deviance) best = f1;
+        if (f2.ok && f2.deviance < best.deviance) best = f2;
+        if (!(f1.ok && f2.ok)) break;
+        if (f1.deviance < f2.deviance)
+            b = x2;
+        else
+            a = x1;
+    }
+    return best;
+}
+
 /// Fits one channel; writes row @p c of @p out.
 inline void fit_channel(const FitPoints& d, double tau0, double duration, const NoiseFitOptions& opt, Eigen::Index c,
                         NoiseCoefficients& out) {
@@ -693,31 +760,8 @@ inline void fit_channel(const FitPoints& d, double tau0, double duration, const 
     for (int i = 0; i < nf; ++i)
         if (2.0 / d.v[static_cast<std::size_t>(k0 + i)] >= kFloorMinEdf) hi = d.tau[static_cast<std::size_t>(k0 + i)];
     if (!(hi > lo)) hi = d.tau.back();
-    double tmin = lo, vmin = fit.model(lo);
-    const int grid = std::max(2, static_cast<int>(std::ceil(std::log10(hi / lo) * 40.0)));
-    for (int i = 1; i <= grid; ++i) {
-        const double t = lo * std::pow(hi / lo, static_cast<double>(i) / grid);
-        const double v = fit.model(t);
-        if (v < vmin) {
-            vmin = v;
-            tmin = t;
-        }
-    }
-    {
-        double a = std::max(lo, tmin / std::pow(hi / lo, 1.0 / grid)), b = std::min(hi, tmin * std::pow(hi / lo, 1.0 / grid));
-        for (int it = 0; it < 40; ++it) {
-            const double x1 = a * std::pow(b / a, 1.0 / 3.0), x2 = a * std::pow(b / a, 2.0 / 3.0);
-            if (fit.model(x1) < fit.model(x2))
-                b = x2;
-            else
-                a = x1;
-        }
-        const double t = std::sqrt(a * b), v = fit.model(t);
-        if (v < vmin) {
-            vmin = v;
-            tmin = t;
-        }
-    }
+    double vmin = 0.0, tmin = lo;
+    std::tie(vmin, tmin) = model_floor(fit, lo, hi);
     const double ff = flicker_floor_factor();
     double var_floor = std::numeric_limits<double>::infinity();
     if (cov.size()) {
@@ -785,8 +829,35 @@ inline void fit_channel(const FitPoints& d, double tau0, double duration, const 
     // rejects the model without them; otherwise the floor is not reached (or is the crossing of white
     // noise and K) and the model's lowest value is an upper bound on it (in expectation, as
     // read_slopes' bounds are); value + 1.645 sigma bounds it at 95 %
-    out.resolved(c, 2) = std::abs(slope) <= kFloorSlopeTolerance && steepness <= 1.0 - kBiasFloorShare && rel_sd < 0.25 &&
+    out.resolved(c, 2) = std::abs(slope) <= kFloorSlopeTolerance && steepness <= 1.0 - kBiasFloorShare && rel_sd < kBiasResolvedRelSd &&
                          closes && likelihood_pins(d, for_bias, bias_terms, opt.iterations);
+    // (f) the floor is pinned whatever makes it: where the likelihood does not reject a Gauss-Markov
+    //     process in flicker's place (K and R free), B stays resolved only if the floor is determined under
+    //     both, sqrt(max(sd, sd_alt)^2 + ln(B_alt / B)^2) < kBiasResolvedRelSd; B's 1-sigma is then its
+    //     spread over the two models weighted by their BIC (a model average about B), never below its own
+    //     (design note; issue 19's Gauss-Markov records)
+    if (out.resolved(c, 2) && fit.c[2] > 0.0) {
+        const Fit alt = flicker_alternative(d, for_bias, tau0, opt.iterations);
+        if (alt.ok && alt.deviance - for_bias.deviance <= kResolveDeviance * kLongTauInflation) {
+            double v_alt = 0.0, t_alt = lo;
+            std::tie(v_alt, t_alt) = model_floor(alt, lo, hi);
+            const double spread = std::abs(std::log(std::sqrt(v_alt) / ff / out.value(c, 2)));
+            const auto alt_params = fit_parameters(alt);
+            const Eigen::MatrixXd alt_cov = fit_covariance(d, alt, alt_params);
+            double alt_sd = 1.0;
+            if (alt_cov.size()) {
+                const Eigen::RowVectorXd g = model_gradient(alt, t_alt, alt_params);
+                alt_sd = std::sqrt(std::max((g * alt_cov * g.transpose())(0, 0), 0.0)) / (2.0 * v_alt);
+            }
+            const double worst = std::max(rel_sd, alt_sd);
+            const double robust = std::sqrt(worst * worst + spread * spread);
+            const double w = 1.0 / (1.0 + std::exp(0.5 * (alt.bic - for_bias.bic)));
+            const double averaged = std::sqrt((1.0 - w) * rel_sd * rel_sd + w * (alt_sd * alt_sd + spread * spread));
+            out.resolved(c, 2) = robust < kBiasResolvedRelSd;
+            rel_sd = std::max(rel_sd, averaged);
+            out.sigma(c, 2) = out.value(c, 2) * std::min(rel_sd, 1.0);
+        }
+    }
     if (!out.resolved(c, 2)) {
         // unresolved: value + 1.645 sigma must also hold the curve's own bound on the flicker (its points
         // with at least kFloorMinEdf degrees of freedom, over which the floor is read): where the model's
