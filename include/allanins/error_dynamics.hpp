@@ -241,6 +241,18 @@ ErrorStateSpace<Scalar, 10> local_level_dynamics(const NavigationSample<Scalar>&
     return ss;
 }
 
+#if !defined(ALLANINS_HEADER_ONLY)
+// compiled once, in liballanins (src/propagation_double.cpp, src/propagation_float.cpp)
+extern template ErrorStateSpace<double, 9> article_dynamics<double>(const TrajectorySample<double>&,
+                                                                    const Eigen::Matrix<double, 3, 1>&);
+extern template ErrorStateSpace<float, 9> article_dynamics<float>(const TrajectorySample<float>&,
+                                                                  const Eigen::Matrix<float, 3, 1>&);
+extern template ErrorStateSpace<double, 10> local_level_dynamics<double>(const NavigationSample<double>&,
+                                                                         const ModelOptions<double>&);
+extern template ErrorStateSpace<float, 10> local_level_dynamics<float>(const NavigationSample<float>&,
+                                                                       const ModelOptions<float>&);
+#endif
+
 /// @brief Names of the axes of the nine reported states for a model: ("north", "east", "down") for
 /// local-level, ("x north / along track", "y up", "z east") for the article's geographic frame.
 inline std::array<const char*, 3> model_frame_axes(ErrorModel m) {

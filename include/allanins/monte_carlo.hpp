@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -22,9 +23,29 @@
 namespace allanins {
 
 namespace detail {
+/// A non-owning reference to an observer(std::size_t k, Scalar t_k, const Vector9<Scalar>& x_k): the
+/// propagation of increments is compiled once per Scalar (in liballanins), not once per observer.
+template <typename Scalar>
+class ins_observer_ref {
+public:
+    template <typename F, typename = std::enable_if_t<!std::is_same_v<std::decay_t<F>, ins_observer_ref>>>
+    ins_observer_ref(F&& f) noexcept  // NOLINT: implicit, as a function reference
+        : obj_(const_cast<void*>(static_cast<const void*>(&f))),
+          call_([](void* o, std::size_t k, Scalar t, const Vector9<Scalar>& x) {
+              (*static_cast<std::remove_reference_t<F>*>(o))(k, t, x);
+          }) {}
+    void operator()(std::size_t k, Scalar t, const Vector9<Scalar>& x) const { call_(obj_, k, t, x); }
+
+private:
+    void* obj_;
+    void (*call_)(void*, std::size_t, Scalar, const Vector9<Scalar>&);
+};
+
 /// The response to per-tick increments in the model's own body axes and sign (the article's x
 /// forward, y up, z starboard, accelerometer increments as the article subtracts them; the
 /// local-level model's forward-right-down). Checked by the caller.
+/// propagate_increments runs the instance for ins_observer_ref (compiled once, in liballanins); monte_carlo
+/// its own, with its observer inlined in the step loop (about 4 % of its time otherwise).
 template <typename Scalar, typename Observer>
 void ins_increments(const Trajectory<Scalar>& traj, const PropagationOptions<Scalar>& opt,
                     const Eigen::Ref<const Eigen::Matrix<ins_nd<Scalar>, Eigen::Dynamic, 3, Eigen::RowMajor>>& dtheta_b,
@@ -89,6 +110,17 @@ void ins_increments(const Trajectory<Scalar>& traj, const PropagationOptions<Sca
     }
 }
 
+
+#define ALLANINS_INCREMENTS_INSTANCES(X, S)                                                                    \
+    X void ins_increments<S, ins_observer_ref<S>>(const Trajectory<S>&, const PropagationOptions<S>&,          \
+                             const Eigen::Ref<const Eigen::Matrix<S, Eigen::Dynamic, 3, Eigen::RowMajor>>&,    \
+                             const Eigen::Ref<const Eigen::Matrix<S, Eigen::Dynamic, 3, Eigen::RowMajor>>&,    \
+                             ins_observer_ref<S>&&);
+#if !defined(ALLANINS_HEADER_ONLY)
+// compiled once, in liballanins (src/propagation_double.cpp, src/propagation_float.cpp)
+ALLANINS_INCREMENTS_INSTANCES(extern template, double)
+ALLANINS_INCREMENTS_INSTANCES(extern template, float)
+#endif
 }  // namespace detail
 
 /// @brief Monte Carlo hook: the response of the error model to given per-tick sensor error increments
@@ -114,7 +146,7 @@ void propagate_increments(const Trajectory<Scalar>& traj, const PropagationOptio
                    " and ", dv_b.rows());
     ALLANINS_CHECK(dtheta_b.allFinite() && dv_b.allFinite(), "propagate_increments: increments must be finite");
     if (opt.model.model == ErrorModel::local_level) {
-        detail::ins_increments(traj, opt, dtheta_b, dv_b, observer);
+        detail::ins_increments<Scalar, detail::ins_observer_ref<Scalar>>(traj, opt, dtheta_b, dv_b, observer);
         return;
     }
     // rows are row vectors: (T v)^T = v^T T^T
@@ -122,7 +154,7 @@ void propagate_increments(const Trajectory<Scalar>& traj, const PropagationOptio
     const Eigen::Matrix<Scalar, 3, 3> Tt = article_body_from_frd<Scalar>().transpose();
     const Rows dtheta_a = dtheta_b * Tt;
     const Rows dv_a = -(dv_b * Tt);
-    detail::ins_increments(traj, opt, dtheta_a, dv_a, observer);
+    detail::ins_increments<Scalar, detail::ins_observer_ref<Scalar>>(traj, opt, dtheta_a, dv_a, observer);
 }
 
 /// @brief Summary of a Monte Carlo run set.

@@ -140,82 +140,7 @@ public:
     /// non-increasing times or latitudes / pitch angles too close to +-90 deg.
     NavigationTrajectory(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& lat_deg,
                          const Eigen::Ref<const Vector>& lon_deg, const Eigen::Ref<const Vector>& alt_m,
-                         const Eigen::Ref<const RowMatrixX>& velocity_ned, const Eigen::Ref<const RowMatrixX>& rph_deg)
-        : Trajectory<Scalar>(checked_gravity(lat_deg, alt_m)) {
-        const Eigen::Index n = t.size();
-        ALLANINS_CHECK(n >= 2, "NavigationTrajectory: need at least 2 samples, got ", n);
-        auto same = [&](Eigen::Index m, const char* name) {
-            ALLANINS_CHECK(m == n, "NavigationTrajectory: ", name, " must have n = ", n, " rows, got ", m);
-        };
-        same(lat_deg.size(), "lat_deg");
-        same(lon_deg.size(), "lon_deg");
-        same(alt_m.size(), "alt_m");
-        same(velocity_ned.rows(), "velocity_ned");
-        same(rph_deg.rows(), "rph_deg");
-        ALLANINS_CHECK(velocity_ned.cols() == 3, "NavigationTrajectory: velocity_ned must be n x 3, got ", velocity_ned.cols(), " columns");
-        ALLANINS_CHECK(rph_deg.cols() == 3, "NavigationTrajectory: rph_deg must be n x 3, got ", rph_deg.cols(), " columns");
-        ALLANINS_CHECK(t.allFinite(), "NavigationTrajectory: t must be finite");
-        for (Eigen::Index i = 1; i < n; ++i)
-            ALLANINS_CHECK(t(i) > t(i - 1), "NavigationTrajectory: t must be strictly increasing, t[", i, "] = ", t(i),
-                           " after t[", i - 1, "] = ", t(i - 1));
-        ALLANINS_CHECK(lon_deg.allFinite(), "NavigationTrajectory: lon_deg must be finite");
-        ALLANINS_CHECK(velocity_ned.allFinite(), "NavigationTrajectory: velocity_ned must be finite");
-        ALLANINS_CHECK(rph_deg.allFinite(), "NavigationTrajectory: rph_deg must be finite");
-        for (Eigen::Index i = 0; i < n; ++i)
-            ALLANINS_CHECK(std::abs(rph_deg(i, 1)) < Scalar(89.9), "NavigationTrajectory: pitch must be within (-89.9, 89.9) deg, got ",
-                           rph_deg(i, 1), " at sample ", i);
-        const double d2r = units::deg;
-        t_.assign(t.data(), t.data() + n);
-        s_.resize(static_cast<std::size_t>(n));
-        q_.resize(static_cast<std::size_t>(n));
-        // angles in rad, unwrapped so that differences are continuous
-        std::vector<double> roll(n), pitch(n), head(n);
-        for (Eigen::Index i = 0; i < n; ++i) {
-            roll[i] = rph_deg(i, 0) * d2r;
-            pitch[i] = rph_deg(i, 1) * d2r;
-            head[i] = rph_deg(i, 2) * d2r;
-            if (i > 0) {
-                roll[i] = roll[i - 1] + std::remainder(roll[i] - roll[i - 1], 2 * units::pi);
-                head[i] = head[i - 1] + std::remainder(head[i] - head[i - 1], 2 * units::pi);
-            }
-        }
-        std::vector<double> tt(t.data(), t.data() + n);
-        auto deriv = [&](const std::vector<double>& y, Eigen::Index i) { return poly_derivative(tt, y, i); };
-        std::vector<double> vn(n), ve(n), vd(n);
-        for (Eigen::Index i = 0; i < n; ++i) {
-            vn[i] = velocity_ned(i, 0);
-            ve[i] = velocity_ned(i, 1);
-            vd[i] = velocity_ned(i, 2);
-        }
-        for (Eigen::Index i = 0; i < n; ++i) {
-            NavigationSample<Scalar>& s = s_[static_cast<std::size_t>(i)];
-            s.lat = Scalar(lat_deg(i) * d2r);
-            s.lon = Scalar(lon_deg(i) * d2r);
-            s.alt = alt_m(i);
-            s.v_n = velocity_ned.row(i).transpose();
-            const Eigen::Matrix3d C = C_nb_from_rph(roll[i], pitch[i], head[i]);
-            s.C_nb = C.cast<Scalar>();
-            const double L = double(lat_deg(i)) * d2r, h = double(alt_m(i));
-            const Eigen::Vector3d v(vn[i], ve[i], vd[i]);
-            const Eigen::Vector3d w_ie = earth_rate_n(L), w_en = transport_rate_n(L, h, v);
-            const Eigen::Vector3d dv(deriv(vn, i), deriv(ve, i), deriv(vd, i));
-            const Eigen::Vector3d g_n(0, 0, normal_gravity(L, h));
-            const Eigen::Vector3d f_n = dv + (2 * w_ie + w_en).cross(v) - g_n;
-            const double dr = deriv(roll, i), dp = deriv(pitch, i), dh = deriv(head, i);
-            const double sr = std::sin(roll[i]), cr = std::cos(roll[i]), sp = std::sin(pitch[i]), cp = std::cos(pitch[i]);
-            const Eigen::Vector3d w_nb(dr - dh * sp, dp * cr + dh * sr * cp, -dp * sr + dh * cr * cp);
-            s.f_b = (C.transpose() * f_n).cast<Scalar>();
-            s.omega_nb_b = w_nb.cast<Scalar>();
-            s.omega_ib_b = (w_nb + C.transpose() * (w_ie + w_en)).cast<Scalar>();
-            q_[static_cast<std::size_t>(i)] = Quaternion(s.C_nb).normalized();
-        }
-        constant_ = true;
-        for (const auto& s : s_) {
-            const auto& a = s_.front();
-            constant_ = constant_ && s.lat == a.lat && s.lon == a.lon && s.alt == a.alt && s.v_n == a.v_n &&
-                        s.C_nb == a.C_nb && s.f_b == a.f_b && s.omega_ib_b == a.omega_ib_b && s.omega_nb_b == a.omega_nb_b;
-        }
-    }
+                         const Eigen::Ref<const RowMatrixX>& velocity_ned, const Eigen::Ref<const RowMatrixX>& rph_deg);
 
     /// @brief A vehicle at rest at (lat, lon, alt), level, with the given heading; samples every dt_s.
     static NavigationTrajectory stationary(Scalar duration_s, Scalar lat_deg, Scalar lon_deg, Scalar alt_m,
@@ -346,44 +271,7 @@ private:
     /// L' = V cos c / (R_N + h), lon' = V sin c / ((R_E + h) cos L), c' = turn rate (+ V sin c tan L /
     /// (R_E + h) on a great circle).
     static NavigationTrajectory path(Scalar duration, Scalar lat_deg, Scalar lon_deg, Scalar alt, Scalar speed,
-                                     Scalar course_deg, Scalar turn_deg_s, Scalar dt, path_kind kind) {
-        ALLANINS_CHECK(std::isfinite(duration) && duration > Scalar(0), "NavigationTrajectory: duration must be finite and > 0 s, got ", duration);
-        ALLANINS_CHECK(std::isfinite(dt) && dt > Scalar(0) && dt <= duration, "NavigationTrajectory: dt must be in (0, duration], got ", dt, " s");
-        ALLANINS_CHECK(std::isfinite(speed) && speed >= Scalar(0), "NavigationTrajectory: speed must be finite and >= 0 m/s, got ", speed);
-        ALLANINS_CHECK(std::isfinite(course_deg) && std::isfinite(turn_deg_s), "NavigationTrajectory: course and turn rate must be finite");
-        ALLANINS_CHECK(std::isfinite(lat_deg) && std::abs(lat_deg) < Scalar(89.9), "NavigationTrajectory: latitude must be within (-89.9, 89.9) deg, got ", lat_deg);
-        const double d2r = units::deg;
-        const double n_d = std::ceil(double(duration) / double(dt) - 1e-9);
-        const Eigen::Index n = static_cast<Eigen::Index>(n_d) + 1;
-        ALLANINS_CHECK(n <= 100000000, "NavigationTrajectory: too many samples (", n, "); use a larger dt");
-        const double V = speed, h = alt, w = turn_deg_s * d2r;
-        const bool gc = kind == path_kind::great_circle;
-        auto rhs = [&](double, const Eigen::Vector3d& y) {  // y = (L, lon, course)
-            const double Rn = meridian_radius(y(0)) + h, Re = transverse_radius(y(0)) + h;
-            const double ve = V * std::sin(y(2));
-            return Eigen::Vector3d(V * std::cos(y(2)) / Rn, ve / (Re * std::cos(y(0))),
-                                   w + (gc ? ve * std::tan(y(0)) / Re : 0.0));
-        };
-        Vector t(n), lat(n), lon(n), altv(n);
-        RowMatrixX vel(n, 3), rph(n, 3);
-        Eigen::Vector3d y(lat_deg * d2r, lon_deg * d2r, course_deg * d2r);
-        const double g = normal_gravity(double(lat_deg) * d2r, h);
-        const double roll = std::atan2(V * w, g);
-        for (Eigen::Index i = 0; i < n; ++i) {
-            const double ti = std::min(double(i) * double(dt), double(duration));
-            if (i > 0) {
-                const double prev = std::min(double(i - 1) * double(dt), double(duration));
-                y = rk4_step(rhs, prev, y, ti - prev);
-            }
-            t(i) = Scalar(ti);
-            lat(i) = Scalar(y(0) / d2r);
-            lon(i) = Scalar(y(1) / d2r);
-            altv(i) = Scalar(h);
-            vel.row(i) << Scalar(V * std::cos(y(2))), Scalar(V * std::sin(y(2))), Scalar(0);
-            rph.row(i) << Scalar(roll / d2r), Scalar(0), Scalar(std::remainder(y(2), 2 * units::pi) / d2r);
-        }
-        return NavigationTrajectory(t, lat, lon, altv, vel, rph);
-    }
+                                     Scalar course_deg, Scalar turn_deg_s, Scalar dt, path_kind kind);
 
     Scalar locate(Scalar t, std::size_t& i0) const {
         const Scalar slack = Scalar(64) * std::numeric_limits<Scalar>::epsilon() *
@@ -403,6 +291,130 @@ private:
     std::vector<Quaternion> q_;
     bool constant_ = false;
 };
+
+// The constructor and the path sampler, defined out of the class so that `extern template class` below
+// keeps every translation unit but the library from compiling them again (a member defined in the class
+// is inline, and the compilers instantiate inline members for inlining).
+template <typename Scalar>
+NavigationTrajectory<Scalar>::NavigationTrajectory(const Eigen::Ref<const Vector>& t, const Eigen::Ref<const Vector>& lat_deg,
+    const Eigen::Ref<const Vector>& lon_deg, const Eigen::Ref<const Vector>& alt_m,
+    const Eigen::Ref<const RowMatrixX>& velocity_ned, const Eigen::Ref<const RowMatrixX>& rph_deg)
+    : Trajectory<Scalar>(checked_gravity(lat_deg, alt_m)) {
+    const Eigen::Index n = t.size();
+    ALLANINS_CHECK(n >= 2, "NavigationTrajectory: need at least 2 samples, got ", n);
+    auto same = [&](Eigen::Index m, const char* name) {
+        ALLANINS_CHECK(m == n, "NavigationTrajectory: ", name, " must have n = ", n, " rows, got ", m);
+    };
+    same(lat_deg.size(), "lat_deg");
+    same(lon_deg.size(), "lon_deg");
+    same(alt_m.size(), "alt_m");
+    same(velocity_ned.rows(), "velocity_ned");
+    same(rph_deg.rows(), "rph_deg");
+    ALLANINS_CHECK(velocity_ned.cols() == 3, "NavigationTrajectory: velocity_ned must be n x 3, got ", velocity_ned.cols(), " columns");
+    ALLANINS_CHECK(rph_deg.cols() == 3, "NavigationTrajectory: rph_deg must be n x 3, got ", rph_deg.cols(), " columns");
+    ALLANINS_CHECK(t.allFinite(), "NavigationTrajectory: t must be finite");
+    for (Eigen::Index i = 1; i < n; ++i)
+        ALLANINS_CHECK(t(i) > t(i - 1), "NavigationTrajectory: t must be strictly increasing, t[", i, "] = ", t(i),
+                       " after t[", i - 1, "] = ", t(i - 1));
+    ALLANINS_CHECK(lon_deg.allFinite(), "NavigationTrajectory: lon_deg must be finite");
+    ALLANINS_CHECK(velocity_ned.allFinite(), "NavigationTrajectory: velocity_ned must be finite");
+    ALLANINS_CHECK(rph_deg.allFinite(), "NavigationTrajectory: rph_deg must be finite");
+    for (Eigen::Index i = 0; i < n; ++i)
+        ALLANINS_CHECK(std::abs(rph_deg(i, 1)) < Scalar(89.9), "NavigationTrajectory: pitch must be within (-89.9, 89.9) deg, got ",
+                       rph_deg(i, 1), " at sample ", i);
+    const double d2r = units::deg;
+    t_.assign(t.data(), t.data() + n);
+    s_.resize(static_cast<std::size_t>(n));
+    q_.resize(static_cast<std::size_t>(n));
+    // angles in rad, unwrapped so that differences are continuous
+    std::vector<double> roll(n), pitch(n), head(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        roll[i] = rph_deg(i, 0) * d2r;
+        pitch[i] = rph_deg(i, 1) * d2r;
+        head[i] = rph_deg(i, 2) * d2r;
+        if (i > 0) {
+            roll[i] = roll[i - 1] + std::remainder(roll[i] - roll[i - 1], 2 * units::pi);
+            head[i] = head[i - 1] + std::remainder(head[i] - head[i - 1], 2 * units::pi);
+        }
+    }
+    std::vector<double> tt(t.data(), t.data() + n);
+    auto deriv = [&](const std::vector<double>& y, Eigen::Index i) { return poly_derivative(tt, y, i); };
+    std::vector<double> vn(n), ve(n), vd(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        vn[i] = velocity_ned(i, 0);
+        ve[i] = velocity_ned(i, 1);
+        vd[i] = velocity_ned(i, 2);
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+        NavigationSample<Scalar>& s = s_[static_cast<std::size_t>(i)];
+        s.lat = Scalar(lat_deg(i) * d2r);
+        s.lon = Scalar(lon_deg(i) * d2r);
+        s.alt = alt_m(i);
+        s.v_n = velocity_ned.row(i).transpose();
+        const Eigen::Matrix3d C = C_nb_from_rph(roll[i], pitch[i], head[i]);
+        s.C_nb = C.cast<Scalar>();
+        const double L = double(lat_deg(i)) * d2r, h = double(alt_m(i));
+        const Eigen::Vector3d v(vn[i], ve[i], vd[i]);
+        const Eigen::Vector3d w_ie = earth_rate_n(L), w_en = transport_rate_n(L, h, v);
+        const Eigen::Vector3d dv(deriv(vn, i), deriv(ve, i), deriv(vd, i));
+        const Eigen::Vector3d g_n(0, 0, normal_gravity(L, h));
+        const Eigen::Vector3d f_n = dv + (2 * w_ie + w_en).cross(v) - g_n;
+        const double dr = deriv(roll, i), dp = deriv(pitch, i), dh = deriv(head, i);
+        const double sr = std::sin(roll[i]), cr = std::cos(roll[i]), sp = std::sin(pitch[i]), cp = std::cos(pitch[i]);
+        const Eigen::Vector3d w_nb(dr - dh * sp, dp * cr + dh * sr * cp, -dp * sr + dh * cr * cp);
+        s.f_b = (C.transpose() * f_n).cast<Scalar>();
+        s.omega_nb_b = w_nb.cast<Scalar>();
+        s.omega_ib_b = (w_nb + C.transpose() * (w_ie + w_en)).cast<Scalar>();
+        q_[static_cast<std::size_t>(i)] = Quaternion(s.C_nb).normalized();
+    }
+    constant_ = true;
+    for (const auto& s : s_) {
+        const auto& a = s_.front();
+        constant_ = constant_ && s.lat == a.lat && s.lon == a.lon && s.alt == a.alt && s.v_n == a.v_n &&
+                    s.C_nb == a.C_nb && s.f_b == a.f_b && s.omega_ib_b == a.omega_ib_b && s.omega_nb_b == a.omega_nb_b;
+    }
+}
+
+template <typename Scalar>
+NavigationTrajectory<Scalar> NavigationTrajectory<Scalar>::path(Scalar duration, Scalar lat_deg, Scalar lon_deg,
+    Scalar alt, Scalar speed, Scalar course_deg, Scalar turn_deg_s, Scalar dt, path_kind kind) {
+    ALLANINS_CHECK(std::isfinite(duration) && duration > Scalar(0), "NavigationTrajectory: duration must be finite and > 0 s, got ", duration);
+    ALLANINS_CHECK(std::isfinite(dt) && dt > Scalar(0) && dt <= duration, "NavigationTrajectory: dt must be in (0, duration], got ", dt, " s");
+    ALLANINS_CHECK(std::isfinite(speed) && speed >= Scalar(0), "NavigationTrajectory: speed must be finite and >= 0 m/s, got ", speed);
+    ALLANINS_CHECK(std::isfinite(course_deg) && std::isfinite(turn_deg_s), "NavigationTrajectory: course and turn rate must be finite");
+    ALLANINS_CHECK(std::isfinite(lat_deg) && std::abs(lat_deg) < Scalar(89.9), "NavigationTrajectory: latitude must be within (-89.9, 89.9) deg, got ", lat_deg);
+    const double d2r = units::deg;
+    const double n_d = std::ceil(double(duration) / double(dt) - 1e-9);
+    const Eigen::Index n = static_cast<Eigen::Index>(n_d) + 1;
+    ALLANINS_CHECK(n <= 100000000, "NavigationTrajectory: too many samples (", n, "); use a larger dt");
+    const double V = speed, h = alt, w = turn_deg_s * d2r;
+    const bool gc = kind == path_kind::great_circle;
+    auto rhs = [&](double, const Eigen::Vector3d& y) {  // y = (L, lon, course)
+        const double Rn = meridian_radius(y(0)) + h, Re = transverse_radius(y(0)) + h;
+        const double ve = V * std::sin(y(2));
+        return Eigen::Vector3d(V * std::cos(y(2)) / Rn, ve / (Re * std::cos(y(0))),
+                               w + (gc ? ve * std::tan(y(0)) / Re : 0.0));
+    };
+    Vector t(n), lat(n), lon(n), altv(n);
+    RowMatrixX vel(n, 3), rph(n, 3);
+    Eigen::Vector3d y(lat_deg * d2r, lon_deg * d2r, course_deg * d2r);
+    const double g = normal_gravity(double(lat_deg) * d2r, h);
+    const double roll = std::atan2(V * w, g);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const double ti = std::min(double(i) * double(dt), double(duration));
+        if (i > 0) {
+            const double prev = std::min(double(i - 1) * double(dt), double(duration));
+            y = rk4_step(rhs, prev, y, ti - prev);
+        }
+        t(i) = Scalar(ti);
+        lat(i) = Scalar(y(0) / d2r);
+        lon(i) = Scalar(y(1) / d2r);
+        altv(i) = Scalar(h);
+        vel.row(i) << Scalar(V * std::cos(y(2))), Scalar(V * std::sin(y(2))), Scalar(0);
+        rph.row(i) << Scalar(roll / d2r), Scalar(0), Scalar(std::remainder(y(2), 2 * units::pi) / d2r);
+    }
+    return NavigationTrajectory(t, lat, lon, altv, vel, rph);
+}
 
 using NavigationTrajectoryd = NavigationTrajectory<double>;
 using NavigationTrajectoryf = NavigationTrajectory<float>;

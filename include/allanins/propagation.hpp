@@ -349,9 +349,22 @@ template <typename Scalar>
 void ins_covariance_any(const Trajectory<Scalar>& traj, const SensorErrors<Scalar>& sensor,
                         const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p);
 
+/// The generic envelope (any model provider, through model_ref) recorded into p.
+template <typename Scalar>
+void generic_envelope_record(const model_ref<ins_nd<Scalar>>& model, const SensorErrors<Scalar>& s,
+                             const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p);
+/// The generic covariance run (any model provider, through model_ref) recorded into p.
+template <typename Scalar>
+void generic_covariance_record(const model_ref<ins_nd<Scalar>>& model, const SensorErrors<Scalar>& s,
+                               const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p);
+
 /// The instances compiled into liballanins (src/propagation_double.cpp, src/propagation_float.cpp):
 /// the article kernels and the generic propagation of every model, for double and float.
 #define ALLANINS_PROPAGATION_INSTANCES(X, S)                                                              \
+    X void generic_envelope_record<S>(const model_ref<S>&, const SensorErrors<S>&, const PropagationOptions<S>&, \
+                                      Propagation<S>&);                                                   \
+    X void generic_covariance_record<S>(const model_ref<S>&, const SensorErrors<S>&,                       \
+                                        const PropagationOptions<S>&, Propagation<S>&);                   \
     X void ins_envelope_any<S>(const Trajectory<S>&, const SensorErrors<S>&, const PropagationOptions<S>&, \
                                Propagation<S>&);                                                          \
     X void ins_covariance_any<S>(const Trajectory<S>&, const SensorErrors<S>&, const PropagationOptions<S>&, \
@@ -362,10 +375,9 @@ ALLANINS_PROPAGATION_INSTANCES(extern template, double)
 ALLANINS_PROPAGATION_INSTANCES(extern template, float)
 #endif
 
-/// The generic envelope (any model provider) recorded into p.
-template <typename Scalar, typename Model>
-void generic_envelope_record(const Model& model, const SensorErrors<Scalar>& s, const PropagationOptions<Scalar>& opt,
-                             Propagation<Scalar>& p) {
+template <typename Scalar>
+void generic_envelope_record(const model_ref<ins_nd<Scalar>>& model, const SensorErrors<Scalar>& s,
+                             const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p) {
     const std::size_t n = opt.steps();
     ins_prepare(p, PropagationMode::envelope, n, opt.output_stride);
     Eigen::Index row = 0;
@@ -385,9 +397,9 @@ void generic_envelope_record(const Model& model, const SensorErrors<Scalar>& s, 
 /// the random constants' responses, quantization; recorded into p. For time-invariant dynamics (a
 /// vehicle at rest) both parts advance by their exact transition over each output interval
 /// (Van Loan), which equals the limit of the RK4 steps and costs one update per stored row.
-template <typename Scalar, typename Model>
-void generic_covariance_record(const Model& model, const SensorErrors<Scalar>& s, const PropagationOptions<Scalar>& opt,
-                               Propagation<Scalar>& p) {
+template <typename Scalar>
+void generic_covariance_record(const model_ref<ins_nd<Scalar>>& model, const SensorErrors<Scalar>& s,
+                               const PropagationOptions<Scalar>& opt, Propagation<Scalar>& p) {
     const std::size_t n = opt.steps();
     const std::size_t stride = opt.output_stride;
     ins_prepare(p, PropagationMode::covariance, n, stride);

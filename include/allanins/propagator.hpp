@@ -186,6 +186,18 @@ private:
     /// Most noise columns of a step: the six white noises, six rate random walks, six Gauss-Markov drivers.
     static constexpr int max_noise_columns = 18;
 
+    /// The state space of either model (9 or 10 navigation states) in storage of fixed capacity, so that
+    /// the step and its discretisation are compiled once per Scalar, not once per model (the values are
+    /// those of the model's ErrorStateSpace, copied).
+    struct NavStateSpace {
+        detail::nav_matrix<Scalar> F;
+        Eigen::Matrix<Scalar, Eigen::Dynamic, 6, 0, 10, 6> G;
+        Vector3 f_b, a_b, omega_b;
+        template <int N>
+        explicit NavStateSpace(const ErrorStateSpace<Scalar, N>& ss)
+            : F(ss.F), G(ss.G), f_b(ss.f_b), a_b(ss.a_b), omega_b(ss.omega_b) {}
+    };
+
     static bool navigation_sample_ok(const NavigationSample<Scalar>& s) {
         return std::isfinite(s.lat) && std::abs(s.lat) < Scalar(1.5690) && std::isfinite(s.alt) && s.v_n.allFinite() &&
                s.C_nb.allFinite() && s.f_b.allFinite() && s.omega_ib_b.allFinite();
@@ -201,76 +213,14 @@ private:
         detail::throw_invalid("ErrorPropagator::step: ", status_message(st));
     }
 
-    template <typename SS>
-    Discretization discretization(Scalar dt, const SS& ss) const {
-        detail::propagator_workspace<Scalar> w(n_nav_, n_ - n_nav_, max_noise_columns);
-        Scalar tau = 0;
-        const StepStatus st = discretize_into(w, dt, ss, time(), tau);
-        if (st == StepStatus::resonance)
-            detail::throw_invalid("ErrorPropagator::discretize: Gauss-Markov correlation time ", tau,
-                                  " s resonates with the navigation dynamics (F + I / T singular); change dt or T");
-        ALLANINS_CHECK(st == StepStatus::ok, "ErrorPropagator::discretize: dt must be finite and > 0 s, got ", dt);
-        const int N = n_nav_, m = n_ - N;
-        Discretization d{MatrixX::Zero(n_, n_), MatrixX::Zero(n_, n_)};
-        d.Phi.topLeftCorner(N, N) = w.Phi;
-        d.Phi.topRightCorner(N, m) = w.Gamma;
-        d.Phi.bottomRightCorner(m, m).diagonal() = w.e;
-        d.Qd.topLeftCorner(N, N) = w.Qnn;
-        d.Qd.topRightCorner(N, m) = w.Qns;
-        d.Qd.bottomLeftCorner(m, N) = w.Qns.transpose();
-        d.Qd.bottomRightCorner(m, m).diagonal() = w.qs;
-        return d;
-    }
+    Discretization discretization(Scalar dt, const NavStateSpace& ss) const;
 
     /// The step: discretise (discretize_into), then x <- Phi x and P <- Phi P Phi^T + Qd by blocks,
     /// with the sensor block of Phi diagonal (see detail/propagator_workspace.hpp):
     ///     X = Phi_nn P_ns + Gamma P_ss,   Y = Phi_nn P_nn + Gamma P_ns^T,
     ///     P_nn <- Y Phi_nn^T + X Gamma^T + Qd_nn,  P_ns <- X diag(e) + Qd_ns,  P_ss <- e e^T .* P_ss + diag(qd_s)
     /// (2 N^3 + 3 N^2 m + N m^2 multiplications instead of the 2 (N + m)^3 of a dense product).
-    template <typename SS>
-    StepStatus advance(Scalar dt, const SS& ss) noexcept {
-        Scalar tau = 0;
-        const StepStatus st = discretize_into(w_, dt, ss, time(), tau);
-        if (st != StepStatus::ok) {
-            resonant_tau_ = tau;
-            return st;
-        }
-        const int N = n_nav_, m = n_ - N;
-        auto& w = w_;
-        auto Pnn = P_.topLeftCorner(N, N);
-        auto Pns = P_.topRightCorner(N, m);
-        auto Psn = P_.bottomLeftCorner(m, N);
-        auto Pss = P_.bottomRightCorner(m, m);
-        w.X.noalias() = w.Phi * Pns;
-        w.X.noalias() += w.Gamma * Pss;
-        w.Y.noalias() = w.Phi * Pnn;
-        w.Y.noalias() += w.Gamma * Psn;
-        Pnn.noalias() = w.Y * w.Phi.transpose();
-        Pnn.noalias() += w.X * w.Gamma.transpose();
-        Pnn += w.Qnn;
-        for (int j = 0; j < m; ++j) Pns.col(j) = w.X.col(j) * w.e(j) + w.Qns.col(j);
-        for (int j = 0; j < m; ++j)
-            for (int i = 0; i < m; ++i) Pss(i, j) *= w.e(i) * w.e(j);
-        Pss.diagonal() += w.qs;
-        for (int j = 0; j < N; ++j)
-            for (int i = 0; i < j; ++i) Pnn(i, j) = Pnn(j, i) = (Pnn(i, j) + Pnn(j, i)) / Scalar(2);
-        Psn = Pns.transpose();
-        // the mean
-        w.xn.noalias() = w.Phi * x_.head(N);
-        w.xn.noalias() += w.Gamma * x_.tail(m);
-        x_.head(N) = w.xn;
-        x_.tail(m) = x_.tail(m).cwiseProduct(w.e);
-        ++k_;
-        if (k_run_ == 0 || dt != dt_run_) {
-            t0_ = time();
-            dt_run_ = dt;
-            k_run_ = 0;
-        }
-        ++k_run_;
-        G9_ = ss.G.template topRows<9>();
-        have_G_ = true;
-        return StepStatus::ok;
-    }
+    StepStatus advance(Scalar dt, const NavStateSpace& ss) noexcept;
 
     /// The discrete transition and noise of one step of h from time t0 (the trends' coupling is t G),
     /// into w. With A the navigation block of F and b_j the column through which sensor state j drives
@@ -288,210 +238,17 @@ private:
     ///    int l l^T = c2 a a^T - a c^T - c a^T + int s s^T, c2 = (1 - e^{-2 lam h}) / (2 lam),
     ///    c = sqrt(q) ((A - lam I)^-1 (e^{-lam h} Phi_nn - I) k; 0).
     /// Returns resonance (tau: the correlation time) when A + lam I or A - lam I is singular.
-    template <typename SS>
-    StepStatus discretize_into(detail::propagator_workspace<Scalar>& w, Scalar h, const SS& ss, Scalar t0,
-                               Scalar& tau_out) const noexcept {
-        if (!(std::isfinite(h) && h > Scalar(0))) return StepStatus::invalid_dt;
-        using NavM = detail::nav_matrix<Scalar>;
-        using NavV = detail::nav_vector<Scalar>;
-        using NavG = Eigen::Matrix<Scalar, Eigen::Dynamic, 6, 0, 10, 6>;
-        const int N = n_nav_;
-        const Scalar eps = std::numeric_limits<Scalar>::epsilon();
-        w.A = ss.F;
-        const Scalar hh = h / Scalar(2);
-        w.term.setIdentity(N, N);
-        w.Phih.setIdentity(N, N);
-        w.Psi1h = NavM::Identity(N, N) * hh;
-        w.Psi2h = NavM::Identity(N, N) * (hh * hh / Scalar(2));
-        for (int k = 1; k <= 60; ++k) {  // (A hh)^k / k!
-            w.Y.noalias() = w.term * w.A;
-            w.term = w.Y * (hh / Scalar(k));
-            w.Phih += w.term;
-            w.Psi1h += w.term * (hh / Scalar(k + 1));
-            w.Psi2h += w.term * (hh * hh / Scalar((k + 1) * (k + 2)));
-            // the next terms are below rounding of the sum (whose identity part is >= 1): Psi1 and Psi2
-            // take the same terms times hh / (k + 1) and hh^2 / ((k + 1) (k + 2)), below theirs too
-            if (w.term.cwiseAbs().maxCoeff() <= eps * w.Phih.cwiseAbs().maxCoeff()) break;
-        }
-        w.Phi.noalias() = w.Phih * w.Phih;
-        w.Psi1 = w.Psi1h;
-        w.Psi1.noalias() += w.Phih * w.Psi1h;
-        w.Psi2 = w.Psi2h + hh * w.Psi1h;
-        w.Psi2.noalias() += w.Phih * w.Psi2h;
-        const NavG G = ss.G;
-        NavG PG, PGh, P2G;
-        PG.noalias() = w.Psi1 * G;
-        PGh.noalias() = w.Psi1h * G;
-        P2G.noalias() = w.Psi2 * G;
-        w.Gamma.setZero();
-        w.Gammah.setZero();
-        w.e.setOnes();
-        w.qs.setZero();
-        w.Qns.setZero();
-        // white noise of the sensors: six columns G diag(n) at u = 0
-        int r = 0;
-        Eigen::Matrix<Scalar, 6, 1> nw;
-        nw << s_.accel_vrw.cwiseAbs(), s_.gyro_arw.cwiseAbs();
-        Eigen::Matrix<Scalar, Eigen::Dynamic, max_noise_columns, 0, 10, max_noise_columns> L0(N, max_noise_columns);
-        L0.setZero();
-        for (int c = 0; c < 6; ++c) {
-            if (nw(c) == Scalar(0)) continue;
-            L0.col(r) = G.col(c) * nw(c);
-            w.W1.col(r).noalias() = w.Phih * L0.col(r);
-            w.W2.col(r).noalias() = w.Phi * L0.col(r);
-            ++r;
-        }
-        const int N0 = N;
-        auto sensor = [&](int at) { return at - N0; };
-        // biases (random constants, and rate random walks)
-        auto bias = [&](int at, int gcol, const Vector3& rrw) {
-            if (at < 0) return;
-            for (int a = 0; a < 3; ++a) {
-                const int j = sensor(at) + a;
-                w.Gamma.col(j) = PG.col(gcol + a);
-                w.Gammah.col(j) = PGh.col(gcol + a);
-                const Scalar q = std::abs(rrw(a));
-                if (q == Scalar(0)) continue;
-                w.qs(j) = q * q * h;
-                w.W1.col(r) = w.Gammah.col(j) * q;
-                w.W2.col(r) = w.Gamma.col(j) * q;
-                w.Qns.col(j) = (Scalar(4) * w.W1.col(r) + w.W2.col(r)) * (q * h / Scalar(6));
-                ++r;
-            }
-        };
-        bias(i_ba_, 0, s_.accel_rrw);
-        bias(i_bg_, 3, s_.gyro_rrw);
-        auto trend = [&](int at, int gcol) {
-            if (at < 0) return;
-            for (int a = 0; a < 3; ++a) w.Gamma.col(sensor(at) + a) = t0 * PG.col(gcol + a) + P2G.col(gcol + a);
-        };
-        trend(i_ra_, 0);
-        trend(i_rg_, 3);
-        const Vector3 ua = s_.accel_scale_factor_input == ScaleFactorInput::kinematic_acceleration ? ss.a_b : ss.f_b;
-        for (int rr = 0; rr < 3; ++rr)  // e_i = sum_j S_ij u_j: d e / d S_ij = u_j along row i
-            for (int c = 0; c < 3; ++c) {
-                if (i_sa_ >= 0) w.Gamma.col(sensor(i_sa_) + 3 * rr + c) = PG.col(rr) * ua(c);
-                if (i_sg_ >= 0) w.Gamma.col(sensor(i_sg_) + 3 * rr + c) = PG.col(3 + rr) * ss.omega_b(c);
-            }
-        w.Qnn.setZero();
-        // Gauss-Markov states
-        StepStatus status = StepStatus::ok;
-        auto gauss_markov = [&](int at, int gcol, const Vector3& sigma, const Vector3& tau) {
-            if (at < 0) return;
-            for (int a = 0; a < 3; ++a) {
-                const int j = sensor(at) + a;
-                const Scalar lam = Scalar(1) / tau(a), e = std::exp(-lam * h), eh = std::exp(-lam * hh);
-                const Scalar q = Scalar(2) * sigma(a) * sigma(a) * lam, sq = std::sqrt(q);
-                const NavV b = G.col(gcol + a);
-                w.e(j) = e;
-                w.qs(j) = sigma(a) * sigma(a) * (Scalar(1) - e * e);
-                if (lam * h <= stiff_ratio) {
-                    for (const auto& [hs, out] : {std::pair<Scalar, int>{h, 0}, std::pair<Scalar, int>{hh, 1}}) {
-                        // sum_k ((A + lam I) hs)^k hs b / (k + 1)!
-                        NavV t = b * hs, sum = t, tmp;
-                        for (int k = 1; k <= 60; ++k) {
-                            tmp.noalias() = w.A * t;
-                            t = (tmp + lam * t) * (hs / Scalar(k + 1));
-                            sum += t;
-                            if (t.cwiseAbs().maxCoeff() <= eps * sum.cwiseAbs().maxCoeff()) break;
-                        }
-                        (out == 0 ? w.Gamma : w.Gammah).col(j) = sum * std::exp(-lam * hs);
-                    }
-                    if (q != Scalar(0)) {
-                        w.W1.col(r) = w.Gammah.col(j) * sq;
-                        w.W2.col(r) = w.Gamma.col(j) * sq;
-                        w.Qns.col(j) = (Scalar(4) * eh * w.W1.col(r) + e * w.W2.col(r)) * (sq * h / Scalar(6));
-                        ++r;
-                    }
-                    continue;
-                }
-                NavM Ap = w.A, Am = w.A;
-                Ap.diagonal().array() += lam;
-                Am.diagonal().array() -= lam;
-                const Eigen::PartialPivLU<NavM> lp(Ap), lm(Am);
-                const Scalar floor = Scalar(1e3) * eps;
-                if (!(lp.rcond() > floor) || !(lm.rcond() > floor)) {
-                    status = StepStatus::resonance;
-                    tau_out = tau(a);
-                    return;
-                }
-                const NavV k = -lp.solve(b);
-                NavV Pk;
-                Pk.noalias() = w.Phi * k;
-                w.Gamma.col(j) = e * k - Pk;
-                if (q == Scalar(0)) continue;
-                const NavV Jk = lm.solve(e * Pk - k);
-                const Scalar c2 = (Scalar(1) - e * e) / (Scalar(2) * lam);
-                w.Qnn.noalias() += q * (c2 * k * k.transpose() - Jk * k.transpose() - k * Jk.transpose());
-                w.Qns.col(j) = q * (c2 * k - Jk);
-                // the smooth part s(u): a navigation-only column through Simpson's rule
-                L0.col(r) = k * sq;
-                w.W1.col(r).noalias() = w.Phih * L0.col(r);
-                w.W2.col(r) = Pk * sq;
-                ++r;
-            }
-        };
-        gauss_markov(i_ma_, 0, gm_.accel_sigma, gm_.accel_tau);
-        gauss_markov(i_mg_, 3, gm_.gyro_sigma, gm_.gyro_tau);
-        if (status != StepStatus::ok) return status;
-        // Simpson: h / 6 (L0 L0^T + 4 W1 W1^T + W2 W2^T) over the navigation rows
-        if (r > 0) {
-            const auto l0 = L0.leftCols(r);
-            const auto w1 = w.W1.leftCols(r), w2 = w.W2.leftCols(r);
-            w.Y.noalias() = l0 * l0.transpose();
-            w.Y.noalias() += Scalar(4) * w1 * w1.transpose();
-            w.Y.noalias() += w2 * w2.transpose();
-            w.Qnn += w.Y * (h / Scalar(6));
-        }
-        return StepStatus::ok;
-    }
+    StepStatus discretize_into(detail::propagator_workspace<Scalar>& w, Scalar h, const NavStateSpace& ss, Scalar t0,
+                               Scalar& tau_out) const noexcept;
 
     /// The Joseph update into preallocated U, K, V (n x r) and S (r x r), see update().
-    template <typename HM, typename RM, typename UM, typename KM, typename VM, typename SM>
-    StepStatus joseph(const HM& H, const RM& R, UM&& U, KM&& K, VM&& V, SM&& S) noexcept {
-        U.noalias() = P_ * H.transpose();
-        S.noalias() = H * U;
-        S += R;
-        for (Eigen::Index j = 0; j < S.cols(); ++j)
-            for (Eigen::Index i = 0; i < j; ++i) S(i, j) = S(j, i) = (S(i, j) + S(j, i)) / Scalar(2);
-        Eigen::LLT<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, detail::max_update_rows, detail::max_update_rows>> llt;
-        Eigen::LLT<MatrixX> llt_big;
-        const bool small = S.rows() <= detail::max_update_rows;
-        if (small) llt.compute(S); else llt_big.compute(S);
-        if ((small ? llt.info() : llt_big.info()) != Eigen::Success) return StepStatus::not_positive_definite;
-        K = U;  // K = U S^-1 = U L^-T L^-1
-        if (small) {
-            llt.matrixU().template solveInPlace<Eigen::OnTheRight>(K);
-            llt.matrixL().template solveInPlace<Eigen::OnTheRight>(K);
-        } else {
-            llt_big.matrixU().template solveInPlace<Eigen::OnTheRight>(K);
-            llt_big.matrixL().template solveInPlace<Eigen::OnTheRight>(K);
-        }
-        if (!K.allFinite()) return StepStatus::not_positive_definite;
-        r_last_ = static_cast<int>(H.rows());
-        apply_joseph(K, H, R, U, V);
-        return StepStatus::ok;
-    }
+    StepStatus joseph(const Eigen::Ref<const MatrixX>& H, const Eigen::Ref<const MatrixX>& R, Eigen::Ref<MatrixX> U,
+                      Eigen::Ref<MatrixX> K, Eigen::Ref<MatrixX> V, Eigen::Ref<MatrixX> S) noexcept;
 
     /// P <- (I - K H) P (I - K H)^T + K R K^T (product form: M = P - K (P H^T)^T = (I - K H) P, then
     /// M - (M H^T) K^T + K R K^T), x <- x - K (H x); U, V: n x r scratch.
-    template <typename KM, typename HM, typename RM, typename UM, typename VM>
-    void apply_joseph(const KM& K, const HM& H, const RM& R, UM&& U, VM&& V) noexcept {
-        U.noalias() = P_ * H.transpose();
-        auto& M = w_.M;
-        M = P_;
-        M.noalias() -= K * U.transpose();
-        V.noalias() = M * H.transpose();
-        U.noalias() = K * R;
-        U -= V;
-        P_ = M;
-        P_.noalias() += U * K.transpose();
-        for (int j = 0; j < n_; ++j)
-            for (int i = 0; i < j; ++i) P_(i, j) = P_(j, i) = (P_(i, j) + P_(j, i)) / Scalar(2);
-        // the mean error: x <- x - K (H x), H x taken before the change (into V's first column)
-        for (Eigen::Index c = 0; c < H.rows(); ++c) V(c, 0) = H.row(c).dot(x_);
-        for (Eigen::Index c = 0; c < H.rows(); ++c) x_ -= K.col(c) * V(c, 0);
-    }
+    void apply_joseph(const Eigen::Ref<const MatrixX>& K, const Eigen::Ref<const MatrixX>& H,
+                      const Eigen::Ref<const MatrixX>& R, Eigen::Ref<MatrixX> U, Eigen::Ref<MatrixX> V) noexcept;
 
     /// dt / T above which a Gauss-Markov state's response is taken in closed form instead of by its
     /// series (where Simpson's rule on exp(-2 u / T) would err by (dt / T)^4 / 180 = 3e-8 of a step).
@@ -588,14 +345,14 @@ StepStatus ErrorPropagator<Scalar_>::try_step(Scalar dt, const TrajectorySample<
     if (o_.model != ErrorModel::article) return StepStatus::wrong_sample;
     if (!(sample.C_gb.allFinite() && sample.f_b.allFinite() && sample.omega_b.allFinite() && gravity_g.allFinite()))
         return StepStatus::non_finite_sample;
-    return advance(dt, article_dynamics(sample, gravity_g));
+    return advance(dt, NavStateSpace(article_dynamics(sample, gravity_g)));
 }
 
 template <typename Scalar_>
 StepStatus ErrorPropagator<Scalar_>::try_step(Scalar dt, const NavigationSample<Scalar>& sample) noexcept {
     if (o_.model != ErrorModel::local_level) return StepStatus::wrong_sample;
     if (!navigation_sample_ok(sample)) return StepStatus::non_finite_sample;
-    return advance(dt, local_level_dynamics(sample, o_));
+    return advance(dt, NavStateSpace(local_level_dynamics(sample, o_)));
 }
 
 template <typename Scalar_>
@@ -603,14 +360,14 @@ typename ErrorPropagator<Scalar_>::Discretization ErrorPropagator<Scalar_>::disc
     const NavigationSample<Scalar>& sample) const {
     ALLANINS_CHECK(o_.model == ErrorModel::local_level, status_message(StepStatus::wrong_sample));
     ALLANINS_CHECK(navigation_sample_ok(sample), status_message(StepStatus::non_finite_sample));
-    return discretization(dt, local_level_dynamics(sample, o_));
+    return discretization(dt, NavStateSpace(local_level_dynamics(sample, o_)));
 }
 
 template <typename Scalar_>
 typename ErrorPropagator<Scalar_>::Discretization ErrorPropagator<Scalar_>::discretize(Scalar dt,
     const TrajectorySample<Scalar>& sample, const Vector3& gravity_g) const {
     ALLANINS_CHECK(o_.model == ErrorModel::article, status_message(StepStatus::wrong_sample));
-    return discretization(dt, article_dynamics(sample, gravity_g));
+    return discretization(dt, NavStateSpace(article_dynamics(sample, gravity_g)));
 }
 
 template <typename Scalar_>
@@ -658,6 +415,281 @@ Matrix9<Scalar_> ErrorPropagator<Scalar_>::covariance() const {
         P += G9_ * q2.asDiagonal() * G9_.transpose();
     }
     return P;
+}
+
+
+template <typename Scalar_>
+typename ErrorPropagator<Scalar_>::Discretization ErrorPropagator<Scalar_>::discretization(Scalar dt,
+    const NavStateSpace& ss) const {
+
+    detail::propagator_workspace<Scalar> w(n_nav_, n_ - n_nav_, max_noise_columns);
+    Scalar tau = 0;
+    const StepStatus st = discretize_into(w, dt, ss, time(), tau);
+    if (st == StepStatus::resonance)
+        detail::throw_invalid("ErrorPropagator::discretize: Gauss-Markov correlation time ", tau,
+                              " s resonates with the navigation dynamics (F + I / T singular); change dt or T");
+    ALLANINS_CHECK(st == StepStatus::ok, "ErrorPropagator::discretize: dt must be finite and > 0 s, got ", dt);
+    const int N = n_nav_, m = n_ - N;
+    Discretization d{MatrixX::Zero(n_, n_), MatrixX::Zero(n_, n_)};
+    d.Phi.topLeftCorner(N, N) = w.Phi;
+    d.Phi.topRightCorner(N, m) = w.Gamma;
+    d.Phi.bottomRightCorner(m, m).diagonal() = w.e;
+    d.Qd.topLeftCorner(N, N) = w.Qnn;
+    d.Qd.topRightCorner(N, m) = w.Qns;
+    d.Qd.bottomLeftCorner(m, N) = w.Qns.transpose();
+    d.Qd.bottomRightCorner(m, m).diagonal() = w.qs;
+    return d;
+}
+
+template <typename Scalar_>
+StepStatus ErrorPropagator<Scalar_>::advance(Scalar dt, const NavStateSpace& ss) noexcept {
+
+    Scalar tau = 0;
+    const StepStatus st = discretize_into(w_, dt, ss, time(), tau);
+    if (st != StepStatus::ok) {
+        resonant_tau_ = tau;
+        return st;
+    }
+    const int N = n_nav_, m = n_ - N;
+    auto& w = w_;
+    auto Pnn = P_.topLeftCorner(N, N);
+    auto Pns = P_.topRightCorner(N, m);
+    auto Psn = P_.bottomLeftCorner(m, N);
+    auto Pss = P_.bottomRightCorner(m, m);
+    w.X.noalias() = w.Phi * Pns;
+    w.X.noalias() += w.Gamma * Pss;
+    w.Y.noalias() = w.Phi * Pnn;
+    w.Y.noalias() += w.Gamma * Psn;
+    Pnn.noalias() = w.Y * w.Phi.transpose();
+    Pnn.noalias() += w.X * w.Gamma.transpose();
+    Pnn += w.Qnn;
+    for (int j = 0; j < m; ++j) Pns.col(j) = w.X.col(j) * w.e(j) + w.Qns.col(j);
+    for (int j = 0; j < m; ++j)
+        for (int i = 0; i < m; ++i) Pss(i, j) *= w.e(i) * w.e(j);
+    Pss.diagonal() += w.qs;
+    for (int j = 0; j < N; ++j)
+        for (int i = 0; i < j; ++i) Pnn(i, j) = Pnn(j, i) = (Pnn(i, j) + Pnn(j, i)) / Scalar(2);
+    Psn = Pns.transpose();
+    // the mean
+    w.xn.noalias() = w.Phi * x_.head(N);
+    w.xn.noalias() += w.Gamma * x_.tail(m);
+    x_.head(N) = w.xn;
+    x_.tail(m) = x_.tail(m).cwiseProduct(w.e);
+    ++k_;
+    if (k_run_ == 0 || dt != dt_run_) {
+        t0_ = time();
+        dt_run_ = dt;
+        k_run_ = 0;
+    }
+    ++k_run_;
+    G9_ = ss.G.topRows(9);
+    have_G_ = true;
+    return StepStatus::ok;
+}
+
+template <typename Scalar_>
+StepStatus ErrorPropagator<Scalar_>::discretize_into(detail::propagator_workspace<Scalar>& w, Scalar h,
+    const NavStateSpace& ss, Scalar t0, Scalar& tau_out) const noexcept {
+
+    if (!(std::isfinite(h) && h > Scalar(0))) return StepStatus::invalid_dt;
+    using NavM = detail::nav_matrix<Scalar>;
+    using NavV = detail::nav_vector<Scalar>;
+    using NavG = Eigen::Matrix<Scalar, Eigen::Dynamic, 6, 0, 10, 6>;
+    const int N = n_nav_;
+    const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+    w.A = ss.F;
+    const Scalar hh = h / Scalar(2);
+    w.term.setIdentity(N, N);
+    w.Phih.setIdentity(N, N);
+    w.Psi1h = NavM::Identity(N, N) * hh;
+    w.Psi2h = NavM::Identity(N, N) * (hh * hh / Scalar(2));
+    for (int k = 1; k <= 60; ++k) {  // (A hh)^k / k!
+        w.Y.noalias() = w.term * w.A;
+        w.term = w.Y * (hh / Scalar(k));
+        w.Phih += w.term;
+        w.Psi1h += w.term * (hh / Scalar(k + 1));
+        w.Psi2h += w.term * (hh * hh / Scalar((k + 1) * (k + 2)));
+        // the next terms are below rounding of the sum (whose identity part is >= 1): Psi1 and Psi2
+        // take the same terms times hh / (k + 1) and hh^2 / ((k + 1) (k + 2)), below theirs too
+        if (w.term.cwiseAbs().maxCoeff() <= eps * w.Phih.cwiseAbs().maxCoeff()) break;
+    }
+    w.Phi.noalias() = w.Phih * w.Phih;
+    w.Psi1 = w.Psi1h;
+    w.Psi1.noalias() += w.Phih * w.Psi1h;
+    w.Psi2 = w.Psi2h + hh * w.Psi1h;
+    w.Psi2.noalias() += w.Phih * w.Psi2h;
+    const NavG G = ss.G;
+    NavG PG, PGh, P2G;
+    PG.noalias() = w.Psi1 * G;
+    PGh.noalias() = w.Psi1h * G;
+    P2G.noalias() = w.Psi2 * G;
+    w.Gamma.setZero();
+    w.Gammah.setZero();
+    w.e.setOnes();
+    w.qs.setZero();
+    w.Qns.setZero();
+    // white noise of the sensors: six columns G diag(n) at u = 0
+    int r = 0;
+    Eigen::Matrix<Scalar, 6, 1> nw;
+    nw << s_.accel_vrw.cwiseAbs(), s_.gyro_arw.cwiseAbs();
+    Eigen::Matrix<Scalar, Eigen::Dynamic, max_noise_columns, 0, 10, max_noise_columns> L0(N, max_noise_columns);
+    L0.setZero();
+    for (int c = 0; c < 6; ++c) {
+        if (nw(c) == Scalar(0)) continue;
+        L0.col(r) = G.col(c) * nw(c);
+        w.W1.col(r).noalias() = w.Phih * L0.col(r);
+        w.W2.col(r).noalias() = w.Phi * L0.col(r);
+        ++r;
+    }
+    const int N0 = N;
+    auto sensor = [&](int at) { return at - N0; };
+    // biases (random constants, and rate random walks)
+    auto bias = [&](int at, int gcol, const Vector3& rrw) {
+        if (at < 0) return;
+        for (int a = 0; a < 3; ++a) {
+            const int j = sensor(at) + a;
+            w.Gamma.col(j) = PG.col(gcol + a);
+            w.Gammah.col(j) = PGh.col(gcol + a);
+            const Scalar q = std::abs(rrw(a));
+            if (q == Scalar(0)) continue;
+            w.qs(j) = q * q * h;
+            w.W1.col(r) = w.Gammah.col(j) * q;
+            w.W2.col(r) = w.Gamma.col(j) * q;
+            w.Qns.col(j) = (Scalar(4) * w.W1.col(r) + w.W2.col(r)) * (q * h / Scalar(6));
+            ++r;
+        }
+    };
+    bias(i_ba_, 0, s_.accel_rrw);
+    bias(i_bg_, 3, s_.gyro_rrw);
+    auto trend = [&](int at, int gcol) {
+        if (at < 0) return;
+        for (int a = 0; a < 3; ++a) w.Gamma.col(sensor(at) + a) = t0 * PG.col(gcol + a) + P2G.col(gcol + a);
+    };
+    trend(i_ra_, 0);
+    trend(i_rg_, 3);
+    const Vector3 ua = s_.accel_scale_factor_input == ScaleFactorInput::kinematic_acceleration ? ss.a_b : ss.f_b;
+    for (int rr = 0; rr < 3; ++rr)  // e_i = sum_j S_ij u_j: d e / d S_ij = u_j along row i
+        for (int c = 0; c < 3; ++c) {
+            if (i_sa_ >= 0) w.Gamma.col(sensor(i_sa_) + 3 * rr + c) = PG.col(rr) * ua(c);
+            if (i_sg_ >= 0) w.Gamma.col(sensor(i_sg_) + 3 * rr + c) = PG.col(3 + rr) * ss.omega_b(c);
+        }
+    w.Qnn.setZero();
+    // Gauss-Markov states
+    StepStatus status = StepStatus::ok;
+    auto gauss_markov = [&](int at, int gcol, const Vector3& sigma, const Vector3& tau) {
+        if (at < 0) return;
+        for (int a = 0; a < 3; ++a) {
+            const int j = sensor(at) + a;
+            const Scalar lam = Scalar(1) / tau(a), e = std::exp(-lam * h), eh = std::exp(-lam * hh);
+            const Scalar q = Scalar(2) * sigma(a) * sigma(a) * lam, sq = std::sqrt(q);
+            const NavV b = G.col(gcol + a);
+            w.e(j) = e;
+            w.qs(j) = sigma(a) * sigma(a) * (Scalar(1) - e * e);
+            if (lam * h <= stiff_ratio) {
+                for (const auto& [hs, out] : {std::pair<Scalar, int>{h, 0}, std::pair<Scalar, int>{hh, 1}}) {
+                    // sum_k ((A + lam I) hs)^k hs b / (k + 1)!
+                    NavV t = b * hs, sum = t, tmp;
+                    for (int k = 1; k <= 60; ++k) {
+                        tmp.noalias() = w.A * t;
+                        t = (tmp + lam * t) * (hs / Scalar(k + 1));
+                        sum += t;
+                        if (t.cwiseAbs().maxCoeff() <= eps * sum.cwiseAbs().maxCoeff()) break;
+                    }
+                    (out == 0 ? w.Gamma : w.Gammah).col(j) = sum * std::exp(-lam * hs);
+                }
+                if (q != Scalar(0)) {
+                    w.W1.col(r) = w.Gammah.col(j) * sq;
+                    w.W2.col(r) = w.Gamma.col(j) * sq;
+                    w.Qns.col(j) = (Scalar(4) * eh * w.W1.col(r) + e * w.W2.col(r)) * (sq * h / Scalar(6));
+                    ++r;
+                }
+                continue;
+            }
+            NavM Ap = w.A, Am = w.A;
+            Ap.diagonal().array() += lam;
+            Am.diagonal().array() -= lam;
+            const Eigen::PartialPivLU<NavM> lp(Ap), lm(Am);
+            const Scalar floor = Scalar(1e3) * eps;
+            if (!(lp.rcond() > floor) || !(lm.rcond() > floor)) {
+                status = StepStatus::resonance;
+                tau_out = tau(a);
+                return;
+            }
+            const NavV k = -lp.solve(b);
+            NavV Pk;
+            Pk.noalias() = w.Phi * k;
+            w.Gamma.col(j) = e * k - Pk;
+            if (q == Scalar(0)) continue;
+            const NavV Jk = lm.solve(e * Pk - k);
+            const Scalar c2 = (Scalar(1) - e * e) / (Scalar(2) * lam);
+            w.Qnn.noalias() += q * (c2 * k * k.transpose() - Jk * k.transpose() - k * Jk.transpose());
+            w.Qns.col(j) = q * (c2 * k - Jk);
+            // the smooth part s(u): a navigation-only column through Simpson's rule
+            L0.col(r) = k * sq;
+            w.W1.col(r).noalias() = w.Phih * L0.col(r);
+            w.W2.col(r) = Pk * sq;
+            ++r;
+        }
+    };
+    gauss_markov(i_ma_, 0, gm_.accel_sigma, gm_.accel_tau);
+    gauss_markov(i_mg_, 3, gm_.gyro_sigma, gm_.gyro_tau);
+    if (status != StepStatus::ok) return status;
+    // Simpson: h / 6 (L0 L0^T + 4 W1 W1^T + W2 W2^T) over the navigation rows
+    if (r > 0) {
+        const auto l0 = L0.leftCols(r);
+        const auto w1 = w.W1.leftCols(r), w2 = w.W2.leftCols(r);
+        w.Y.noalias() = l0 * l0.transpose();
+        w.Y.noalias() += Scalar(4) * w1 * w1.transpose();
+        w.Y.noalias() += w2 * w2.transpose();
+        w.Qnn += w.Y * (h / Scalar(6));
+    }
+    return StepStatus::ok;
+}
+
+template <typename Scalar_>
+StepStatus ErrorPropagator<Scalar_>::joseph(const Eigen::Ref<const MatrixX>& H, const Eigen::Ref<const MatrixX>& R,
+    Eigen::Ref<MatrixX> U, Eigen::Ref<MatrixX> K, Eigen::Ref<MatrixX> V, Eigen::Ref<MatrixX> S) noexcept {
+    U.noalias() = P_ * H.transpose();
+    S.noalias() = H * U;
+    S += R;
+    for (Eigen::Index j = 0; j < S.cols(); ++j)
+        for (Eigen::Index i = 0; i < j; ++i) S(i, j) = S(j, i) = (S(i, j) + S(j, i)) / Scalar(2);
+    Eigen::LLT<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, detail::max_update_rows, detail::max_update_rows>> llt;
+    Eigen::LLT<MatrixX> llt_big;
+    const bool small = S.rows() <= detail::max_update_rows;
+    if (small) llt.compute(S); else llt_big.compute(S);
+    if ((small ? llt.info() : llt_big.info()) != Eigen::Success) return StepStatus::not_positive_definite;
+    K = U;  // K = U S^-1 = U L^-T L^-1
+    if (small) {
+        llt.matrixU().template solveInPlace<Eigen::OnTheRight>(K);
+        llt.matrixL().template solveInPlace<Eigen::OnTheRight>(K);
+    } else {
+        llt_big.matrixU().template solveInPlace<Eigen::OnTheRight>(K);
+        llt_big.matrixL().template solveInPlace<Eigen::OnTheRight>(K);
+    }
+    if (!K.allFinite()) return StepStatus::not_positive_definite;
+    r_last_ = static_cast<int>(H.rows());
+    apply_joseph(K, H, R, U, V);
+    return StepStatus::ok;
+}
+
+template <typename Scalar_>
+void ErrorPropagator<Scalar_>::apply_joseph(const Eigen::Ref<const MatrixX>& K, const Eigen::Ref<const MatrixX>& H,
+    const Eigen::Ref<const MatrixX>& R, Eigen::Ref<MatrixX> U, Eigen::Ref<MatrixX> V) noexcept {
+    U.noalias() = P_ * H.transpose();
+    auto& M = w_.M;
+    M = P_;
+    M.noalias() -= K * U.transpose();
+    V.noalias() = M * H.transpose();
+    U.noalias() = K * R;
+    U -= V;
+    P_ = M;
+    P_.noalias() += U * K.transpose();
+    for (int j = 0; j < n_; ++j)
+        for (int i = 0; i < j; ++i) P_(i, j) = P_(j, i) = (P_(i, j) + P_(j, i)) / Scalar(2);
+    // the mean error: x <- x - K (H x), H x taken before the change (into V's first column)
+    for (Eigen::Index c = 0; c < H.rows(); ++c) V(c, 0) = H.row(c).dot(x_);
+    for (Eigen::Index c = 0; c < H.rows(); ++c) x_ -= K.col(c) * V(c, 0);
 }
 
 

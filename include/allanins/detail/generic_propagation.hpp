@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -43,6 +44,47 @@ private:
     Scalar t_start_;
     bool constant_;
     ErrorStateSpace<Scalar, 9> ss0_;
+};
+
+/// A model provider of ten states that refers to another one (a nine-state model gets a tenth state
+/// with no dynamics and no input, which changes none of the nine): the recorded generic runs
+/// (generic_envelope_record, generic_covariance_record) take it, so that they are compiled once per
+/// Scalar, in liballanins, for every model (the local-level one there, the article one and the tests'
+/// own providers in the tests). The referred provider must outlive it.
+template <typename Scalar>
+class model_ref {
+public:
+    static constexpr int N = 10;
+    template <typename Model, typename = std::enable_if_t<!std::is_same_v<std::decay_t<Model>, model_ref>>>
+    model_ref(const Model& m)  // NOLINT: implicit, as a reference
+        : obj_(&m),
+          at_([](const void* o, Scalar t) -> ErrorStateSpace<Scalar, 10> {
+              const Model& model = *static_cast<const Model*>(o);
+              if constexpr (Model::N == 10)
+                  return model.at(t);
+              else
+                  return widen(model.at(t));
+          }),
+          constant_(m.constant()) {
+        static_assert(Model::N <= 10, "model_ref: at most ten states");
+    }
+    ErrorStateSpace<Scalar, 10> at(Scalar t) const { return at_(obj_, t); }
+    bool constant() const { return constant_; }
+
+private:
+    template <int M>
+    static ErrorStateSpace<Scalar, 10> widen(const ErrorStateSpace<Scalar, M>& ss) {
+        ErrorStateSpace<Scalar, 10> w;
+        w.F.template topLeftCorner<M, M>() = ss.F;
+        w.G.template topRows<M>() = ss.G;
+        w.f_b = ss.f_b;
+        w.a_b = ss.a_b;
+        w.omega_b = ss.omega_b;
+        return w;
+    }
+    const void* obj_;
+    ErrorStateSpace<Scalar, 10> (*at_)(const void*, Scalar);
+    bool constant_;
 };
 
 /// Caches the state space of the last stage time (RK4 stages 2 and 3 share one, stage 1 is the previous
@@ -154,6 +196,16 @@ void ins_van_loan_stiff(const MX& A, const MX& Q, typename MX::Scalar h, MX& Phi
         Phi = (Phi * Phi).eval();
     }
 }
+
+#if !defined(ALLANINS_HEADER_ONLY)
+// The exponential and the Van Loan pairs always run in double (every caller casts to MatrixXd first):
+// compiled once, in liballanins (src/propagation_double.cpp), for the float propagation and the tests too.
+extern template Eigen::MatrixXd ins_expm<Eigen::MatrixXd>(const Eigen::MatrixXd&);
+extern template void ins_van_loan<Eigen::MatrixXd>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, double,
+                                                   Eigen::MatrixXd&, Eigen::MatrixXd&);
+extern template void ins_van_loan_stiff<Eigen::MatrixXd>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, double,
+                                                         Eigen::MatrixXd&, Eigen::MatrixXd&);
+#endif
 
 /// The covariance of the first-order Gauss-Markov biases gm (b' = -b / T + w, from their stationary
 /// 1-sigma) on time-invariant dynamics, exactly: the states augmented by the six Gauss-Markov states,
