@@ -4,11 +4,15 @@
 #  - the C++ tests (ctest, the Allan ones at every instruction-set level) of the Release build (GCC), and
 #    the consumer projects (find_package, add_subdirectory, header-only, the FFTW part, the examples);
 #  - the C++ tests of the statistics (Allan, confidence, total and Theo, segments, noise fit, SIMD kernels,
-#    units, PSD and synthesis) again, built by Clang as headers only under
-#    AddressSanitizer and UndefinedBehaviorSanitizer: the second compiler, the header-only form and the
-#    sanitizers in one build; with --slow every C++ test program there, the error model's too (its
-#    instantiations under UBSan cost Clang about 95 s a unit, 2.5 times their plain compile: the whole
-#    pass took 1063 of the cold CI's 2188 CPU seconds);
+#    units, PSD and synthesis) and of the error model's integrator and trajectories (RK4, trajectory)
+#    again, built by Clang as headers only under AddressSanitizer and UndefinedBehaviorSanitizer: the
+#    second compiler, the header-only form and the sanitizers in one build; with --slow every C++ test
+#    program there, the error model's too. The other error-model programs stay out of the default pass
+#    by cost (measured, CPU s per program, this 2-core machine): as headers only under the sanitizers
+#    test_conventions 203, test_sensor_bridge 120, test_propagator 116 (test_rk4 15, test_trajectory 19);
+#    with the compiled library and no sanitizers, Clang -O1 takes about 250 CPU s for the error model
+#    (library units and programs), and -O0, about 190, runs the tests in 560 s instead of about 30;
+#    either would take a cold CI past 12 minutes;
 #  - the Python wheel built once (no build isolation: the dependencies are installed) and repaired by
 #    auditwheel, installed, and pytest (the Allan tests again at each instruction-set level);
 #  - the fuzzers replaying their corpus and their regressions (scripts/fuzz.sh runs them for a bounded
@@ -85,10 +89,11 @@ if [ $slow -eq 1 ]; then
     sanitized=(-DALLANINS_HEADER_ONLY=OFF -DALLANINS_TEST_PROGRAMS=".*")
     section "C++ tests (Clang) under AddressSanitizer + UndefinedBehaviorSanitizer, every program"
 else
-    # the statistics' programs, as headers only: each compiles what it uses, and none the error model
+    # the statistics' programs, as headers only: each compiles what it uses; of the error model, the two
+    # programs that do not instantiate the propagation (RK4 and the trajectories: 34 CPU s together)
     sanitized=(-DALLANINS_HEADER_ONLY=ON
-               -DALLANINS_TEST_PROGRAMS='^test_(allan|confidence|noise_fit|psd|segments|simd|synth|total|units)$')
-    section "C++ tests of the statistics (Clang, headers only) under AddressSanitizer + UndefinedBehaviorSanitizer"
+               -DALLANINS_TEST_PROGRAMS='^test_(allan|confidence|noise_fit|psd|segments|simd|synth|total|units|rk4|trajectory)$')
+    section "C++ tests of the statistics, RK4 and the trajectories (Clang, headers only) under AddressSanitizer + UndefinedBehaviorSanitizer"
 fi
 # -O1 without debug information keeps the sanitized build quick; the sanitizers still see every access.
 cmake -S . -B build/sanitize -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None "${sanitized[@]}" \
