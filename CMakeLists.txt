@@ -26,6 +26,11 @@ set(ALLANINS_TEST_PROGRAMS ".*" CACHE STRING "Regular expression: the C++ test p
 # the system's Eigen, else PyPI's cmeel-eigen (pip install . on a machine without libeigen3-dev)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/allanins_eigen.cmake)
 
+# A second compiler's check (scripts/test.sh): the test programs compiled by it and linked against the core
+# that the first compiler built (a liballanins.a with the same flags), the core's own units checked by it
+# with -fsyntax-only.
+set(ALLANINS_PREBUILT_CORE "" CACHE FILEPATH "Link the test programs against this liballanins.a instead of compiling the core")
+set(ALLANINS_PREBUILT_CORE_LIBS "" CACHE STRING "Libraries the prebuilt core needs besides Eigen (e.g. gomp)")
 option(ALLANINS_HEADER_ONLY
        "allanins::allanins as headers only (defines ALLANINS_HEADER_ONLY; nothing is compiled or installed but headers)" OFF)
 

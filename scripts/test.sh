@@ -3,16 +3,18 @@
 #  - ruff and mypy on the Python package (config in pyproject.toml);
 #  - the C++ tests (ctest, the Allan ones at every instruction-set level) of the Release build (GCC), and
 #    the consumer projects (find_package, add_subdirectory, header-only, the FFTW part, the examples);
-#  - the C++ tests of the statistics (Allan, confidence, total and Theo, segments, noise fit, SIMD kernels,
-#    units, PSD and synthesis) and of the error model's integrator and trajectories (RK4, trajectory)
-#    again, built by Clang as headers only under AddressSanitizer and UndefinedBehaviorSanitizer: the
-#    second compiler, the header-only form and the sanitizers in one build; with --slow every C++ test
-#    program there, the error model's too. The other error-model programs stay out of the default pass
-#    by cost (measured, CPU s per program, this 2-core machine): as headers only under the sanitizers
-#    test_conventions 203, test_sensor_bridge 120, test_propagator 116 (test_rk4 15, test_trajectory 19);
-#    with the compiled library and no sanitizers, Clang -O1 takes about 250 CPU s for the error model
-#    (library units and programs), and -O0, about 190, runs the tests in 560 s instead of about 30;
-#    either would take a cold CI past 12 minutes;
+#  - the C++ tests again, built by Clang, in two passes (every program is in one of them):
+#    - the error model's programs (and the noise fit on synthesized records) at -O1, linked against the
+#      core GCC built, with every unit of that core parsed and instantiated by Clang (-fsyntax-only, its
+#      warnings as errors): 161 CPU s cold. Compiling the core's error model with Clang as well (about
+#      250 CPU s more at -O1; -O0 runs its tests in 560 s instead of 10) would take a cold CI past 12
+#      minutes;
+#    - the statistics (Allan, confidence, total and Theo, segments, noise fit, SIMD kernels, units, PSD
+#      and synthesis) and the error model's integrator and trajectories (RK4, trajectory), as headers
+#      only under AddressSanitizer and UndefinedBehaviorSanitizer: the header-only form and the
+#      sanitizers in one build (as headers only under the sanitizers the other error-model programs cost
+#      test_conventions 203, test_sensor_bridge 120, test_propagator 116 CPU s);
+#    with --slow, every C++ test program under the sanitizers, the core compiled by Clang;
 #  - the Python wheel built once (no build isolation: the dependencies are installed) and repaired by
 #    auditwheel, installed, and pytest (the Allan tests again at each instruction-set level);
 #  - the fuzzers replaying their corpus and their regressions (scripts/fuzz.sh runs them for a bounded
@@ -84,6 +86,34 @@ cmake --build build/release -j"$JOBS"
 # one job more than cores: the consumer tests spend part of their time configuring (CMake), not compiling
 ctest --test-dir build/release -j$((JOBS + 1)) --output-on-failure
 
+# The second compiler over the rest of the C++ tests, the error model's programs (and the noise fit on
+# synthesized records): Clang compiles them at -O1 and links them against the core GCC has just built
+# (build/release's liballanins.a, the same flags), and parses and instantiates every unit of that core
+# itself (-fsyntax-only: its errors and warnings, -Werror, without its code). Compiling the core's
+# error model with Clang too would cost about 250 CPU s more, a cold CI past 12 minutes; --slow does it,
+# under the sanitizers, below. Every test program is in one of the two Clang lists (checked here).
+sanitized_programs='allan|confidence|noise_fit|psd|segments|simd|synth|total|units|rk4|trajectory'
+clang_programs='aided|conventions|error_dynamics|error_model|local_level|propagator|sensor_bridge|synth_fit'
+for src in tests/cpp/test_*.cpp; do
+    name=$(basename "$src" .cpp)
+    if ! [[ $name =~ ^test_($sanitized_programs|$clang_programs)$ ]]; then
+        echo "scripts/test.sh: $name is in neither Clang list (sanitized_programs, clang_programs)" >&2
+        exit 1
+    fi
+done
+if [ $slow -eq 0 ]; then
+    section "C++ tests of the error model (Clang -O1, against the core GCC built; the core checked by Clang -fsyntax-only)"
+    core_libs=""
+    # the core links OpenMP's runtime where GCC found it
+    if nm -C build/release/src/liballanins.a 2>/dev/null | grep -q ' U GOMP_'; then core_libs=gomp; fi
+    cmake -S . -B build/clang -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 \
+          -DALLANINS_PREBUILT_CORE="$PWD/build/release/src/liballanins.a" -DALLANINS_PREBUILT_CORE_LIBS="$core_libs" \
+          -DALLANINS_OPENMP=OFF -DALLANINS_INSTALL=OFF -DALLANINS_WERROR=ON -DALLANINS_BUILD_TESTS=ON \
+          -DALLANINS_TEST_PROGRAMS="^test_($clang_programs)\$" >/dev/null
+    cmake --build build/clang -j"$JOBS"
+    ctest --test-dir build/clang -j"$JOBS" --output-on-failure -E '^consumer\.'
+fi
+
 san="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 if [ $slow -eq 1 ]; then
     sanitized=(-DALLANINS_HEADER_ONLY=OFF -DALLANINS_TEST_PROGRAMS=".*")
@@ -91,8 +121,7 @@ if [ $slow -eq 1 ]; then
 else
     # the statistics' programs, as headers only: each compiles what it uses; of the error model, the two
     # programs that do not instantiate the propagation (RK4 and the trajectories: 34 CPU s together)
-    sanitized=(-DALLANINS_HEADER_ONLY=ON
-               -DALLANINS_TEST_PROGRAMS='^test_(allan|confidence|noise_fit|psd|segments|simd|synth|total|units|rk4|trajectory)$')
+    sanitized=(-DALLANINS_HEADER_ONLY=ON -DALLANINS_TEST_PROGRAMS="^test_($sanitized_programs)\$")
     section "C++ tests of the statistics, RK4 and the trajectories (Clang, headers only) under AddressSanitizer + UndefinedBehaviorSanitizer"
 fi
 # -O1 without debug information keeps the sanitized build quick; the sanitizers still see every access.

@@ -7,22 +7,27 @@
 # ALLANINS_NATIVE=ON). The Allan kernels pick AVX2 / AVX-512 at run time, so the portable default loses
 # no speed there. A program must use the same Eigen alignment as the library (the same vector flags):
 # config.hpp turns a mismatch into a link error.
+set(_allanins_core_sources abi.cpp allan.cpp confidence.cpp total.cpp segments.cpp noise_fit.cpp
+    sensor_errors_from_fit.cpp propagation_double.cpp propagation_float.cpp error_model_double.cpp
+    error_model_float.cpp)
 if(ALLANINS_HEADER_ONLY)
     add_library(allanins INTERFACE)
     target_link_libraries(allanins INTERFACE allanins_header_only)
+elseif(ALLANINS_PREBUILT_CORE)
+    # the core another compiler built, for this compiler's test programs; this compiler still parses and
+    # instantiates every unit of the core (-fsyntax-only: errors and warnings, no code)
+    add_library(allanins STATIC IMPORTED GLOBAL)
+    set_target_properties(allanins PROPERTIES IMPORTED_LOCATION "${ALLANINS_PREBUILT_CORE}")
+    target_include_directories(allanins INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(allanins INTERFACE Eigen3::Eigen ${ALLANINS_PREBUILT_CORE_LIBS})
+    target_compile_features(allanins INTERFACE cxx_std_17)
+    add_library(allanins_core_syntax OBJECT ${_allanins_core_sources})
+    target_include_directories(allanins_core_syntax PRIVATE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(allanins_core_syntax PRIVATE Eigen3::Eigen allanins_build_flags)
+    target_compile_features(allanins_core_syntax PRIVATE cxx_std_17)
+    target_compile_options(allanins_core_syntax PRIVATE -fsyntax-only)
 else()
-    add_library(allanins STATIC
-        abi.cpp
-        allan.cpp
-        confidence.cpp
-        total.cpp
-        segments.cpp
-        noise_fit.cpp
-        sensor_errors_from_fit.cpp
-        propagation_double.cpp
-        propagation_float.cpp
-        error_model_double.cpp
-        error_model_float.cpp)
+    add_library(allanins STATIC ${_allanins_core_sources})
     target_include_directories(allanins PUBLIC
         $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
