@@ -104,8 +104,9 @@ done
 if [ $slow -eq 0 ]; then
     section "C++ tests of the error model (Clang -O1, against the core GCC built; the core checked by Clang -fsyntax-only)"
     core_libs=""
-    # the core links OpenMP's runtime where GCC found it
-    if nm -C build/release/src/liballanins.a 2>/dev/null | grep -q ' U GOMP_'; then core_libs=gomp; fi
+    # the core links OpenMP's runtime where GCC found it (grep reads all of nm's output: with -q it would
+    # stop at the first match, and pipefail would count nm's broken pipe as a failure)
+    if nm build/release/src/liballanins.a 2>/dev/null | grep ' U GOMP_' >/dev/null; then core_libs=gomp; fi
     cmake -S . -B build/clang -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 \
           -DALLANINS_PREBUILT_CORE="$PWD/build/release/src/liballanins.a" -DALLANINS_PREBUILT_CORE_LIBS="$core_libs" \
           -DALLANINS_OPENMP=OFF -DALLANINS_INSTALL=OFF -DALLANINS_WERROR=ON -DALLANINS_BUILD_TESTS=ON \
