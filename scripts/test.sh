@@ -5,15 +5,15 @@
 #    the consumer projects (find_package, add_subdirectory, header-only, the FFTW part, the examples);
 #  - the C++ tests again, built by Clang, in two passes (every program is in one of them):
 #    - the error model's programs (and the noise fit on synthesized records) at -O1, linked against the
-#      core GCC built, with every unit of that core parsed and instantiated by Clang (-fsyntax-only, its
-#      warnings as errors): 161 CPU s cold. Compiling the core's error model with Clang as well (about
+#      core GCC built, with the core's units for double parsed and instantiated by Clang (-fsyntax-only,
+#      its warnings as errors; the float units are the same templates): about 150 CPU s cold. Compiling the core's error model with Clang as well (about
 #      250 CPU s more at -O1; -O0 runs its tests in 560 s instead of 10) would take a cold CI past 12
 #      minutes;
 #    - the statistics (Allan, confidence, total and Theo, segments, noise fit, SIMD kernels, units, PSD
-#      and synthesis) and the error model's integrator and trajectories (RK4, trajectory), as headers
-#      only under AddressSanitizer and UndefinedBehaviorSanitizer: the header-only form and the
-#      sanitizers in one build (as headers only under the sanitizers the other error-model programs cost
-#      test_conventions 203, test_sensor_bridge 120, test_propagator 116 CPU s);
+#      and synthesis), as headers only under AddressSanitizer and UndefinedBehaviorSanitizer: the
+#      header-only form and the sanitizers in one build (as headers only under the sanitizers the
+#      error-model programs cost test_conventions 203, test_sensor_bridge 120, test_propagator 116,
+#      test_trajectory 19, test_rk4 15 CPU s);
 #    with --slow, every C++ test program under the sanitizers, the core compiled by Clang;
 #  - the Python wheel built once (no build isolation: the dependencies are installed) and repaired by
 #    auditwheel, installed, and pytest (the Allan tests again at each instruction-set level);
@@ -88,12 +88,13 @@ ctest --test-dir build/release -j$((JOBS + 1)) --output-on-failure
 
 # The second compiler over the rest of the C++ tests, the error model's programs (and the noise fit on
 # synthesized records): Clang compiles them at -O1 and links them against the core GCC has just built
-# (build/release's liballanins.a, the same flags), and parses and instantiates every unit of that core
-# itself (-fsyntax-only: its errors and warnings, -Werror, without its code). Compiling the core's
+# (build/release's liballanins.a, the same flags), and parses and instantiates the core's units itself
+# (-fsyntax-only: its errors and warnings, -Werror, without its code; of the error model the double
+# units, whose templates the float ones instantiate again). Compiling the core's
 # error model with Clang too would cost about 250 CPU s more, a cold CI past 12 minutes; --slow does it,
 # under the sanitizers, below. Every test program is in one of the two Clang lists (checked here).
-sanitized_programs='allan|confidence|noise_fit|psd|segments|simd|synth|total|units|rk4|trajectory'
-clang_programs='aided|conventions|error_dynamics|error_model|local_level|propagator|sensor_bridge|synth_fit'
+sanitized_programs='allan|confidence|noise_fit|psd|segments|simd|synth|total|units'
+clang_programs='aided|conventions|error_dynamics|error_model|local_level|propagator|rk4|sensor_bridge|synth_fit|trajectory'
 for src in tests/cpp/test_*.cpp; do
     name=$(basename "$src" .cpp)
     if ! [[ $name =~ ^test_($sanitized_programs|$clang_programs)$ ]]; then
@@ -120,10 +121,9 @@ if [ $slow -eq 1 ]; then
     sanitized=(-DALLANINS_HEADER_ONLY=OFF -DALLANINS_TEST_PROGRAMS=".*")
     section "C++ tests (Clang) under AddressSanitizer + UndefinedBehaviorSanitizer, every program"
 else
-    # the statistics' programs, as headers only: each compiles what it uses; of the error model, the two
-    # programs that do not instantiate the propagation (RK4 and the trajectories: 34 CPU s together)
+    # the statistics' programs, as headers only: each compiles what it uses
     sanitized=(-DALLANINS_HEADER_ONLY=ON -DALLANINS_TEST_PROGRAMS="^test_($sanitized_programs)\$")
-    section "C++ tests of the statistics, RK4 and the trajectories (Clang, headers only) under AddressSanitizer + UndefinedBehaviorSanitizer"
+    section "C++ tests of the statistics (Clang, headers only) under AddressSanitizer + UndefinedBehaviorSanitizer"
 fi
 # -O1 without debug information keeps the sanitized build quick; the sanitizers still see every access.
 cmake -S . -B build/sanitize -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None "${sanitized[@]}" \
