@@ -233,7 +233,6 @@ def test_gyro_bias_instability_resolved_where_the_record_holds_it():
         crb = allanins.bias_instability_precision(N_TRUE[3 + c], B_TRUE[3 + c], rate=10.0, duration=n / 10.0)
         if c != 1:
             assert fit.resolved.B[c]
-            assert abs(fit.B[c] / B_TRUE[3 + c] - 1.0) < 0.25
             assert 0.8 * crb < fit.sigma.B[c] / fit.B[c] < 1.6 * crb
         assert abs(fit.B[c] / B_TRUE[3 + c] - 1.0) < 0.25
         assert fit.B[c] + 1.645 * fit.sigma.B[c] >= B_TRUE[3 + c]

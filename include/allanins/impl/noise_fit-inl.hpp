@@ -563,6 +563,14 @@ inline Fit flicker_alternative(const FitPoints& d, const Fit& fit, double tau0, 
     return best;
 }
 
+/// The relative 1-sigma of @p f's model at @p tau (delta method with the covariance @p cov of the
+/// parameters @p params), as of a deviation: sd(model) / (2 model); 1 where the covariance is empty.
+inline double model_rel_sd(const Fit& f, const Eigen::MatrixXd& cov, const std::vector<int>& params, double tau) {
+    if (cov.size() == 0) return 1.0;
+    const Eigen::RowVectorXd g = model_gradient(f, tau, params);
+    return std::sqrt(std::max((g * cov * g.transpose())(0, 0), 0.0)) / (2.0 * f.model(tau));
+}
+
 /// Fits one channel; writes row @p c of @p out.
 inline void fit_channel(const FitPoints& d, double tau0, double duration, const NoiseFitOptions& opt, Eigen::Index c,
                         NoiseCoefficients& out) {
@@ -763,22 +771,16 @@ inline void fit_channel(const FitPoints& d, double tau0, double duration, const 
     double vmin = 0.0, tmin = lo;
     std::tie(vmin, tmin) = model_floor(fit, lo, hi);
     const double ff = flicker_floor_factor();
-    double var_floor = std::numeric_limits<double>::infinity();
-    if (cov.size()) {
-        const Eigen::RowVectorXd g = model_gradient(fit, tmin, params);
-        var_floor = std::max((g * cov * g.transpose())(0, 0), 0.0);
-    }
     // local log-log slope of the model deviation at the floor (0 at an interior minimum)
     const double t_up = std::min(hi, tmin * 1.01), t_dn = std::max(lo, tmin / 1.01);
     const double slope = 0.5 * std::log(fit.model(t_up) / fit.model(t_dn)) / std::log(t_up / t_dn);
-    const double sd_floor = std::sqrt(var_floor);
     out.value(c, 2) = std::sqrt(vmin) / ff;
     // no claimed 1-sigma below the Cramer-Rao bound of a record of this length for the fitted N, B and K
     // (a rate random walk takes its share of the long-tau bins: with K the bound is larger)
     const double k_fit = fit.c[3] > 0.0 ? std::sqrt(fit.c[3]) : 0.0;
     const bool bounded = fit.c[1] > 0.0 && std::floor(duration / tau0 / 2.0) >= 2.0;
     auto bound = [&](double b) { return bias_instability_precision(std::sqrt(fit.c[1]), b, 1.0 / tau0, duration, k_fit); };
-    double rel_sd = std::isfinite(sd_floor) ? sd_floor / (2.0 * vmin) : 1.0;
+    double rel_sd = model_rel_sd(fit, cov, params, tmin);
     if (bounded) rel_sd = std::max(rel_sd, bound(out.value(c, 2)));
     out.sigma(c, 2) = out.value(c, 2) * std::min(rel_sd, 1.0);
     // the terms that make a bias instability: the flicker and the components (a Gauss-Markov process can
@@ -843,12 +845,7 @@ inline void fit_channel(const FitPoints& d, double tau0, double duration, const 
             std::tie(v_alt, t_alt) = model_floor(alt, lo, hi);
             const double spread = std::abs(std::log(std::sqrt(v_alt) / ff / out.value(c, 2)));
             const auto alt_params = fit_parameters(alt);
-            const Eigen::MatrixXd alt_cov = fit_covariance(d, alt, alt_params);
-            double alt_sd = 1.0;
-            if (alt_cov.size()) {
-                const Eigen::RowVectorXd g = model_gradient(alt, t_alt, alt_params);
-                alt_sd = std::sqrt(std::max((g * alt_cov * g.transpose())(0, 0), 0.0)) / (2.0 * v_alt);
-            }
+            const double alt_sd = model_rel_sd(alt, fit_covariance(d, alt, alt_params), alt_params, t_alt);
             const double worst = std::max(rel_sd, alt_sd);
             const double robust = std::sqrt(worst * worst + spread * spread);
             const double w = 1.0 / (1.0 + std::exp(0.5 * (alt.bic - for_bias.bic)));
