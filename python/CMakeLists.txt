@@ -19,6 +19,16 @@ set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 file(GLOB _allanins_bind_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 pybind11_add_module(_core ${_allanins_bind_sources})
 target_link_libraries(_core PRIVATE allanins::allanins allanins_build_flags)
+# Compiled as two unity units (CMake's UNITY_BUILD, the groups balanced by their compile times), not
+# nine: every unit pays about 6 CPU s for pybind11's headers alone (its 3.x headers emit code in each)
+# and instantiates the same casters again; two cost 83 CPU s against 148 for the nine. The files stay
+# one per concept; names in their anonymous namespaces must not clash within a group (bind_allan and
+# bind_total each have a run(), hence different groups).
+set_target_properties(_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+set_source_files_properties(src/bind_enums.cpp src/bind_noise.cpp src/bind_results.cpp src/bind_total.cpp src/module.cpp
+                            PROPERTIES UNITY_GROUP a)
+set_source_files_properties(src/bind_error_model.cpp src/bind_allan.cpp src/bind_aided.cpp src/bind_spectral.cpp
+                            PROPERTIES UNITY_GROUP b)
 if(TARGET allanins::spectral)
     target_link_libraries(_core PRIVATE allanins::spectral)
     target_compile_definitions(_core PRIVATE ALLANINS_HAVE_SPECTRAL=1)

@@ -41,13 +41,12 @@ py::object member_named(py::handle cls, const std::string& name) {
                           names);
 }
 
-template <typename E>
-py::enum_<E>& named(py::enum_<E>& e) {
-    py::handle cls = e;
-    e.def(py::init([cls](const std::string& s) { return member_named(cls, s).cast<E>(); }), py::arg("name"),
-          "The member named `name`.");
-    // set, not def(): def() would chain these behind pybind11's own __eq__ / __hash__, which answer first
-    auto method = [&e](const char* name, auto&& f) { e.attr(name) = py::cpp_function(f, py::is_method(e), py::name(name)); };
+// The name protocol of an enum class: str() is the name, hashed as the name, equal to its name and to
+// the same member. Not a template: one set of wrappers serves every enum (instantiating these four per
+// enum type cost most of this unit's compile time). Set, not def(): def() would chain them behind
+// pybind11's own __eq__ / __hash__, which answer first.
+void add_name_methods(py::handle cls) {
+    auto method = [cls](const char* name, auto&& f) { cls.attr(name) = py::cpp_function(f, py::is_method(cls), py::name(name)); };
     method("__str__", [](py::object self) { return self.attr("name").cast<std::string>(); });
     method("__hash__", [](py::object self) -> py::ssize_t { return py::hash(self.attr("name")); });
     method("__eq__", [](py::object self, py::object other) -> py::object {
@@ -60,6 +59,14 @@ py::enum_<E>& named(py::enum_<E>& e) {
         if (eq.is(py::reinterpret_borrow<py::object>(Py_NotImplemented))) return eq;
         return py::bool_(!eq.cast<bool>());
     });
+}
+
+template <typename E>
+py::enum_<E>& named(py::enum_<E>& e) {
+    py::handle cls = e;
+    e.def(py::init([cls](const std::string& s) { return member_named(cls, s).cast<E>(); }), py::arg("name"),
+          "The member named `name`.");
+    add_name_methods(cls);
     py::implicitly_convertible<py::str, E>();
     return e;
 }
