@@ -1,6 +1,14 @@
 // A tiny program that uses allanins as a consumer would: the NBS 10-point set's overlapping Allan
-// deviation at tau = 1 s and 2 s against the published values (NIST SP 1065).
+// deviation at tau = 1 s and 2 s against the published values (NIST SP 1065). Through the umbrella header,
+// or with ALLANINS_CONSUMER_ALLAN_ONLY through the two it needs (the header-only build through
+// add_subdirectory: as headers only the umbrella costs about 25 CPU s to compile, which the find_package
+// header-only test already spends).
+#if defined(ALLANINS_CONSUMER_ALLAN_ONLY)
+#include <allanins/allan.hpp>
+#include <allanins/version.hpp>
+#else
 #include <allanins/allanins.hpp>
+#endif
 
 #include <cmath>
 #include <cstdio>

@@ -5,7 +5,9 @@
 #include <allanins/detail/avar_correlation.hpp>
 #include <allanins/detail/chi2.hpp>
 #include <allanins/noise_fit.hpp>
+#include <allanins/segments.hpp>
 
+#include "expect_throw.hpp"
 #include "model_curve.hpp"
 
 #include <algorithm>
@@ -352,4 +354,41 @@ TEST(ReadSlopes, ArticleRulesOnAnExactCurve) {
     EXPECT_NEAR(s.value(0, 0), r.dev(0, 0) * r.taus[0] / std::sqrt(3.0), 1e-12);
 }
 
+// white noise of mean 0.3, unit variance
+Eigen::VectorXd white_rates(Eigen::Index n, std::uint64_t seed) {
+    std::mt19937_64 gen(seed);
+    std::normal_distribution<double> g;
+    Eigen::VectorXd y(n);
+    for (auto& v : y) v = 0.3 + g(gen);
+    return y;
+}
 }  // namespace
+
+// One type across the calls: the segmented result (segments.hpp) is a DeviationWithConfidence that records
+// its rate and data type, and fit_noise / read_slopes of it are those of its two parts; with_confidence()
+// reads the data type the result records, giving deviation_with_confidence()'s intervals. (Here rather
+// than in test_segments, so that one program, not two, compiles the fit in the headers-only build.)
+TEST(NoiseFit, ASegmentedResultCarriesItsRateAndDataTypeAndFeedsTheFitAsOneObject) {
+    const Eigen::VectorXd y = white_rates(60'000, 17);
+    const std::vector<allanins::Segment> segs = {{0, 25'000}, {25'100, 60'000}};
+    const allanins::SegmentedDeviation r = allanins::deviation_segments(Statistic::oadev, y, 99.0, segs,
+                                                                         DataType::increment);
+    EXPECT_EQ(r.result.data_type, DataType::increment);
+    EXPECT_EQ(r.result.rate, 99.0);
+    EXPECT_FALSE(r.result.bias_corrected);
+    const allanins::DeviationWithConfidence& one = r;
+    const allanins::NoiseCoefficients a = allanins::fit_noise(one), b = allanins::fit_noise(r.result, r.confidence);
+    EXPECT_EQ(a.value, b.value);
+    EXPECT_EQ(allanins::read_slopes(one).value, allanins::read_slopes(r.result, r.confidence).value);
+
+    const auto plain = allanins::deviation_with_confidence(Statistic::oadev, y, 99.0, DataType::increment);
+    const auto again = allanins::with_confidence(plain, y, 0.9);
+    const auto direct = allanins::deviation_with_confidence(Statistic::oadev, y, 99.0, DataType::increment,
+                                                            allanins::TauSpec::octave(), 0.9);
+    EXPECT_EQ(again.confidence.edf, direct.confidence.edf);
+    EXPECT_EQ(again.confidence.dev_lo, direct.confidence.dev_lo);
+    EXPECT_EQ(again.result.dev, direct.result.dev);
+    allanins::DeviationWithConfidence bare;
+    bare.result = plain.result;
+    EXPECT_THROW_NAMING([&] { allanins::fit_noise(bare); }, "carries no intervals");
+}

@@ -3,7 +3,6 @@
 // segment against the ungapped call, and the refusals.
 #include <gtest/gtest.h>
 
-#include <allanins/noise_fit.hpp>
 #include <allanins/segments.hpp>
 
 #include <cmath>
@@ -154,31 +153,3 @@ TEST(Segments, BadSegmentsAreRefusedByName) {
 }
 
 }  // namespace
-
-// One type across the calls: the segmented result is a DeviationWithConfidence that records its rate and
-// data type, and fit_noise / read_slopes of it are those of its two parts; with_confidence() reads the
-// data type the result records, giving deviation_with_confidence()'s intervals.
-TEST(Segments, TheResultCarriesItsRateAndDataTypeAndFeedsTheFitAsOneObject) {
-    const Eigen::VectorXd y = white(60'000, 17);
-    const std::vector<Segment> segs = {{0, 25'000}, {25'100, 60'000}};
-    const allanins::SegmentedDeviation r = allanins::deviation_segments(Statistic::oadev, y, 99.0, segs,
-                                                                         DataType::increment);
-    EXPECT_EQ(r.result.data_type, DataType::increment);
-    EXPECT_EQ(r.result.rate, 99.0);
-    EXPECT_FALSE(r.result.bias_corrected);
-    const allanins::DeviationWithConfidence& one = r;
-    const allanins::NoiseCoefficients a = allanins::fit_noise(one), b = allanins::fit_noise(r.result, r.confidence);
-    EXPECT_EQ(a.value, b.value);
-    EXPECT_EQ(allanins::read_slopes(one).value, allanins::read_slopes(r.result, r.confidence).value);
-
-    const auto plain = allanins::deviation_with_confidence(Statistic::oadev, y, 99.0, DataType::increment);
-    const auto again = allanins::with_confidence(plain, y, 0.9);
-    const auto direct = allanins::deviation_with_confidence(Statistic::oadev, y, 99.0, DataType::increment,
-                                                            TauSpec::octave(), 0.9);
-    EXPECT_EQ(again.confidence.edf, direct.confidence.edf);
-    EXPECT_EQ(again.confidence.dev_lo, direct.confidence.dev_lo);
-    EXPECT_EQ(again.result.dev, direct.result.dev);
-    allanins::DeviationWithConfidence bare;
-    bare.result = plain.result;
-    EXPECT_THROW_NAMING([&] { allanins::fit_noise(bare); }, "carries no intervals");
-}

@@ -4,5 +4,7 @@ cmake_minimum_required(VERSION 3.21)
 project(allanins_consumer_no_exceptions LANGUAGES CXX)
 find_package(allanins CONFIG REQUIRED)
 add_executable(consumer main.cpp)
-target_compile_options(consumer PRIVATE -fno-exceptions)
+# -O1 after the Release build type's -O3: what this build proves is the paths without exceptions, and the
+# error model as headers only compiles in about 30 CPU s at -O1 against 47 at -O3
+target_compile_options(consumer PRIVATE -fno-exceptions -O1)
 target_link_libraries(consumer PRIVATE allanins::header_only)
