@@ -5,10 +5,11 @@
 #    the consumer projects (find_package, add_subdirectory, header-only, the FFTW part, the examples);
 #  - the C++ tests again, built by Clang, in two passes (every program is in one of them):
 #    - the error model's programs (and the noise fit on synthesized records) at -O1, linked against the
-#      core GCC built, with the core's units for double parsed and instantiated by Clang (-fsyntax-only,
-#      its warnings as errors; the float units are the same templates): about 150 CPU s cold. Compiling the core's error model with Clang as well (about
-#      250 CPU s more at -O1; -O0 runs its tests in 560 s instead of 10) would take a cold CI past 12
-#      minutes;
+#      core GCC built, with the core's error-model units for double (and its sensor bridge) parsed and
+#      instantiated by Clang (-fsyntax-only, its warnings as errors; the float units are the same
+#      templates, the statistics' units are compiled in full by the next pass): about 150 CPU s cold.
+#      Compiling the core's error model with Clang as well (about 250 CPU s more at -O1; -O0 runs its
+#      tests in 560 s instead of 10) would take a cold CI past 12 minutes;
 #    - the statistics (Allan, confidence, total and Theo, segments, noise fit, SIMD kernels, units, PSD
 #      and synthesis), as headers only under AddressSanitizer and UndefinedBehaviorSanitizer: the
 #      header-only form and the sanitizers in one build (as headers only under the sanitizers the
@@ -24,6 +25,8 @@
 # The project's own targets build with -Werror (ALLANINS_WERROR). With ccache installed every compiler
 # call goes through it (CCACHE_DIR, default ~/.cache/ccache), so a second run, or the wheel after the
 # Release build, compiles little.
+# The checks that use one core run beside others: lint beside the Release build, the documentation beside
+# the fuzzers and the clean install.
 #   bash scripts/test.sh          # CI: everything but the statistical tests that take minutes
 #   bash scripts/test.sh --slow   # those too (pytest's `slow` marker), and every C++ test under the sanitizers
 set -euo pipefail
@@ -75,22 +78,28 @@ fi
 pytest_args=(-q --durations=15)
 [ $slow -eq 1 ] || pytest_args+=(-m "not slow")
 
-section "lint and types: ruff, mypy"
-"$PY" -m ruff check python/allanins
-"$PY" -m mypy
-
-section "C++ tests (Release, GCC, the portable default build)"
+# Lint and types take one core for about 20 s: they run beside the Release build (which the second core
+# alone would not finish sooner), their output shown, and their failure failing the run, when it ends.
+lint() { "$PY" -m ruff check python/allanins && "$PY" -m mypy; }
+lint_log=$(mktemp)
+section "C++ tests (Release, GCC, the portable default build), beside lint and types (ruff, mypy)"
+( lint ) >"$lint_log" 2>&1 & lint_pid=$!
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DALLANINS_BUILD_TESTS=ON \
       -DALLANINS_BUILD_BENCH=ON -DALLANINS_NATIVE=OFF -DALLANINS_WERROR=ON >/dev/null
 cmake --build build/release -j"$JOBS"
 # one job more than cores: the consumer tests spend part of their time configuring (CMake), not compiling
 ctest --test-dir build/release -j$((JOBS + 1)) --output-on-failure
+lint_rc=0
+wait "$lint_pid" || lint_rc=$?
+echo "-- lint and types: ruff, mypy (exit $lint_rc)"; cat "$lint_log"; rm -f "$lint_log"
+[ $lint_rc -eq 0 ]
 
 # The second compiler over the rest of the C++ tests, the error model's programs (and the noise fit on
 # synthesized records): Clang compiles them at -O1 and links them against the core GCC has just built
 # (build/release's liballanins.a, the same flags), and parses and instantiates the core's units itself
 # (-fsyntax-only: its errors and warnings, -Werror, without its code; of the error model the double
-# units, whose templates the float ones instantiate again). Compiling the core's
+# units, whose templates the float ones instantiate again; the statistics' units are their -inl headers,
+# which the sanitized headers-only pass compiles). Compiling the core's
 # error model with Clang too would cost about 250 CPU s more, a cold CI past 12 minutes; --slow does it,
 # under the sanitizers, below. Every test program is in one of the two Clang lists (checked here).
 sanitized_programs='allan|confidence|noise_fit|psd|segments|simd|synth|total|units'
@@ -168,15 +177,14 @@ allan_tests() {
 }
 capped_at_baseline() { allan_tests baseline; }
 capped_at_avx2() { allan_tests avx2; }
-fuzz_replay() { PYTHON="$PY" scripts/fuzz.sh --replay; }
-clean_install() { bash scripts/check-wheel.sh "$wheel"; }
+# the clean install: the wheel in a fresh virtual environment, Eigen and FFTW hidden, allanins demo on 15 min
+fuzz_then_clean_install() { PYTHON="$PY" scripts/fuzz.sh --replay && bash scripts/check-wheel.sh "$wheel"; }
+docs() { PYTHON="$PY" bash scripts/docs.sh; }
 
 section "Allan tests with the kernels capped at baseline and at avx2, side by side"
 side_by_side capped_at_baseline capped_at_avx2
 
-section "documentation: Sphinx, warnings as errors, the tutorials executed"; PYTHON="$PY" bash scripts/docs.sh
-
-# the clean install: the wheel in a fresh virtual environment, Eigen and FFTW hidden, allanins demo on 15 min
-section "fuzzers (replay of the corpus and the regressions) beside the clean install of the wheel"
-side_by_side fuzz_replay clean_install
+# Sphinx works mostly on one core (about 30 s), the fuzzers' replay and the clean install on one each
+section "documentation (Sphinx, warnings as errors, the tutorials executed) beside the fuzzers (replay of the corpus and the regressions), then the clean install of the wheel"
+side_by_side docs fuzz_then_clean_install
 section "all tests passed"
