@@ -22,6 +22,8 @@ option(ALLANINS_WERROR "Warnings are errors in this project's own targets (scrip
 # which tests/cpp/test_<concept>.cpp programs to build, as a regular expression on their names (default
 # all; scripts/test.sh builds a subset under the sanitizers, see there)
 set(ALLANINS_TEST_PROGRAMS ".*" CACHE STRING "Regular expression: the C++ test programs to build (test_<concept>)")
+set(ALLANINS_TEST_UNOPTIMIZED "" CACHE STRING
+    "Regular expression: the C++ test programs compiled with -O0 after the other flags (none when empty)")
 
 # the system's Eigen, else PyPI's cmeel-eigen (pip install . on a machine without libeigen3-dev)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/allanins_eigen.cmake)

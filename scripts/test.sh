@@ -4,10 +4,10 @@
 #  - the C++ tests (ctest, the Allan ones at every instruction-set level) of the Release build (GCC), and
 #    the consumer projects (find_package, add_subdirectory, header-only, the FFTW part, the examples);
 #  - the C++ tests again, built by Clang, in two passes (every program is in one of them):
-#    - the error model's programs (and the noise fit on synthesized records) at -O1, linked against the
+#    - the error model's programs (and the noise fit on synthesized records) at -O0, linked against the
 #      core GCC built, with the core's error-model units for double (and its sensor bridge) parsed and
 #      instantiated by Clang (-fsyntax-only, its warnings as errors; the float units are the same
-#      templates, the statistics' units are compiled in full by the next pass): about 150 CPU s cold.
+#      templates, the statistics' units are compiled in full by the next pass): about 135 CPU s cold.
 #      Compiling the core's error model with Clang as well (about 250 CPU s more at -O1; -O0 runs its
 #      tests in 560 s instead of 10) would take a cold CI past 12 minutes;
 #    - the statistics (Allan, confidence, total and Theo, segments, noise fit, SIMD kernels, units, PSD
@@ -25,8 +25,7 @@
 # The project's own targets build with -Werror (ALLANINS_WERROR). With ccache installed every compiler
 # call goes through it (CCACHE_DIR, default ~/.cache/ccache), so a second run, or the wheel after the
 # Release build, compiles little.
-# The checks that use one core run beside others: lint beside the Release build, the documentation beside
-# the fuzzers and the clean install.
+# Lint and types, which use one core, run beside the Release build.
 #   bash scripts/test.sh          # CI: everything but the statistical tests that take minutes
 #   bash scripts/test.sh --slow   # those too (pytest's `slow` marker), and every C++ test under the sanitizers
 set -euo pipefail
@@ -68,6 +67,12 @@ trap times_table EXIT
 # One name for GCC in every build: scikit-build-core sets CXX from Python's sysconfig (g++) when it is
 # unset, CMake alone takes /usr/bin/c++, and ccache counts the two names as two compilers.
 export CXX=${CXX:-g++}
+# The compilers allocate hundreds of MB per unit: glibc's malloc is asked to back its memory with
+# transparent huge pages (glibc 2.35+, where the kernel allows them on request; ignored elsewhere), which
+# takes 6-7 % off GCC's time here (test_aided: 27.0 -> 25.4 CPU s) and 3-4 % off Clang's. For the builds
+# only: the Python tests after them, some of which measure their memory, run with the caller's setting.
+callers_tunables=${GLIBC_TUNABLES-}
+export GLIBC_TUNABLES=${GLIBC_TUNABLES:+$GLIBC_TUNABLES:}glibc.malloc.hugetlb=1
 if command -v ccache >/dev/null; then
     # CMake (3.17+) takes the launcher from the environment, so the nested builds (the wheel's, the
     # consumer projects') use it too; paths under the checkout are hashed relative to it, so a fresh
@@ -95,7 +100,7 @@ echo "-- lint and types: ruff, mypy (exit $lint_rc)"; cat "$lint_log"; rm -f "$l
 [ $lint_rc -eq 0 ]
 
 # The second compiler over the rest of the C++ tests, the error model's programs (and the noise fit on
-# synthesized records): Clang compiles them at -O1 and links them against the core GCC has just built
+# synthesized records): Clang compiles them at -O0 and links them against the core GCC has just built
 # (build/release's liballanins.a, the same flags), and parses and instantiates the core's units itself
 # (-fsyntax-only: its errors and warnings, -Werror, without its code; of the error model the double
 # units, whose templates the float ones instantiate again; the statistics' units are their -inl headers,
@@ -112,12 +117,14 @@ for src in tests/cpp/test_*.cpp; do
     fi
 done
 if [ $slow -eq 0 ]; then
-    section "C++ tests of the error model (Clang -O1, against the core GCC built; the core checked by Clang -fsyntax-only)"
+    section "C++ tests of the error model (Clang -O0, against the core GCC built; the core checked by Clang -fsyntax-only)"
     core_libs=""
     # the core links OpenMP's runtime where GCC found it (grep reads all of nm's output: with -q it would
     # stop at the first match, and pipefail would count nm's broken pipe as a failure)
     if nm build/release/src/liballanins.a 2>/dev/null | grep ' U GOMP_' >/dev/null; then core_libs=gomp; fi
-    cmake -S . -B build/clang -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 \
+    # -O0: Clang's warnings do not depend on the optimisation, the tests' time is in the GCC-built core
+    # (the same 12 s wall at -O0 and -O1), and the programs compile in 113 CPU s against 130 at -O1
+    cmake -S . -B build/clang -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 \
           -DALLANINS_PREBUILT_CORE="$PWD/build/release/src/liballanins.a" -DALLANINS_PREBUILT_CORE_LIBS="$core_libs" \
           -DALLANINS_OPENMP=OFF -DALLANINS_INSTALL=OFF -DALLANINS_WERROR=ON -DALLANINS_BUILD_TESTS=ON \
           -DALLANINS_TEST_PROGRAMS="^test_($clang_programs)\$" >/dev/null
@@ -127,11 +134,16 @@ fi
 
 san="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 if [ $slow -eq 1 ]; then
-    sanitized=(-DALLANINS_HEADER_ONLY=OFF -DALLANINS_TEST_PROGRAMS=".*")
+    sanitized=(-DALLANINS_HEADER_ONLY=OFF -DALLANINS_TEST_PROGRAMS=".*" -DALLANINS_TEST_UNOPTIMIZED=)
     section "C++ tests (Clang) under AddressSanitizer + UndefinedBehaviorSanitizer, every program"
 else
     # the statistics' programs, as headers only: each compiles what it uses
-    sanitized=(-DALLANINS_HEADER_ONLY=ON -DALLANINS_TEST_PROGRAMS="^test_($sanitized_programs)\$")
+    # (-O0 for the three whose compile at -O1 costs more than their tests gain: test_noise_fit compiles
+    #  in 22 CPU s against 46 and its tests run 17 s against 3; test_segments 7 against 14 and 0.4
+    #  against 0.1; test_confidence 7 against 17 and 9 against 1.4. The others' tests run 3-7 times
+    #  longer at -O0 than their compile saves.)
+    sanitized=(-DALLANINS_HEADER_ONLY=ON -DALLANINS_TEST_PROGRAMS="^test_($sanitized_programs)\$"
+               -DALLANINS_TEST_UNOPTIMIZED='^test_(noise_fit|segments|confidence)$')
     section "C++ tests of the statistics (Clang, headers only) under AddressSanitizer + UndefinedBehaviorSanitizer"
 fi
 # -O1 without debug information keeps the sanitized build quick; the sanitizers still see every access.
@@ -152,6 +164,7 @@ wheel=$(ls build/wheelhouse/allanins-*.whl)
 "$PY" -m pip install -q --force-reinstall --no-deps "$wheel"
 
 section "Python tests"
+if [ -n "$callers_tunables" ]; then export GLIBC_TUNABLES="$callers_tunables"; else unset GLIBC_TUNABLES; fi
 # in $JOBS processes (pytest-xdist; each test makes its own files under tmp_path): most of the suite is
 # Python and single-threaded, so one process alone kept the second core idle half of the time
 xdist=()
@@ -177,14 +190,17 @@ allan_tests() {
 }
 capped_at_baseline() { allan_tests baseline; }
 capped_at_avx2() { allan_tests avx2; }
-# the clean install: the wheel in a fresh virtual environment, Eigen and FFTW hidden, allanins demo on 15 min
-fuzz_then_clean_install() { PYTHON="$PY" scripts/fuzz.sh --replay && bash scripts/check-wheel.sh "$wheel"; }
-docs() { PYTHON="$PY" bash scripts/docs.sh; }
+fuzz_replay() { PYTHON="$PY" scripts/fuzz.sh --replay; }
+clean_install() { bash scripts/check-wheel.sh "$wheel"; }
 
 section "Allan tests with the kernels capped at baseline and at avx2, side by side"
 side_by_side capped_at_baseline capped_at_avx2
 
-# Sphinx works mostly on one core (about 30 s), the fuzzers' replay and the clean install on one each
-section "documentation (Sphinx, warnings as errors, the tutorials executed) beside the fuzzers (replay of the corpus and the regressions), then the clean install of the wheel"
-side_by_side docs fuzz_then_clean_install
+# (Sphinx runs on both cores, -j2 and the tutorials' kernels: beside the fuzzers and the clean install it
+#  took 60 s wall against 56 after them)
+section "documentation: Sphinx, warnings as errors, the tutorials executed"; PYTHON="$PY" bash scripts/docs.sh
+
+# the clean install: the wheel in a fresh virtual environment, Eigen and FFTW hidden, allanins demo on 15 min
+section "fuzzers (replay of the corpus and the regressions) beside the clean install of the wheel"
+side_by_side fuzz_replay clean_install
 section "all tests passed"

@@ -19,6 +19,11 @@ foreach(_src IN LISTS _allanins_test_sources)
     endif()
     add_executable(${_name} "${_src}")
     target_link_libraries(${_name} PRIVATE allanins::allanins allanins_build_flags allanins_test_flags GTest::gtest_main)
+    # (a build that compiles much and runs little, such as scripts/test.sh's sanitized one, names the
+    #  programs whose compile costs more at -O1 than their tests gain from it)
+    if(NOT ALLANINS_TEST_UNOPTIMIZED STREQUAL "" AND _name MATCHES "${ALLANINS_TEST_UNOPTIMIZED}")
+        target_compile_options(${_name} PRIVATE -O0)
+    endif()
     # Tests of the compiled spectral part name themselves test_spectral_*.cpp / test_synth*.cpp.
     if(_name MATCHES "^test_(spectral|synth|psd)" )
         if(TARGET allanins::spectral)
