@@ -9,6 +9,7 @@
 
 #include "expect_throw.hpp"
 #include "model_curve.hpp"
+#include "white_rates.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -354,14 +355,6 @@ TEST(ReadSlopes, ArticleRulesOnAnExactCurve) {
     EXPECT_NEAR(s.value(0, 0), r.dev(0, 0) * r.taus[0] / std::sqrt(3.0), 1e-12);
 }
 
-// white noise of mean 0.3, unit variance
-Eigen::VectorXd white_rates(Eigen::Index n, std::uint64_t seed) {
-    std::mt19937_64 gen(seed);
-    std::normal_distribution<double> g;
-    Eigen::VectorXd y(n);
-    for (auto& v : y) v = 0.3 + g(gen);
-    return y;
-}
 }  // namespace
 
 // One type across the calls: the segmented result (segments.hpp) is a DeviationWithConfidence that records
@@ -369,7 +362,7 @@ Eigen::VectorXd white_rates(Eigen::Index n, std::uint64_t seed) {
 // reads the data type the result records, giving deviation_with_confidence()'s intervals. (Here rather
 // than in test_segments, so that one program, not two, compiles the fit in the headers-only build.)
 TEST(NoiseFit, ASegmentedResultCarriesItsRateAndDataTypeAndFeedsTheFitAsOneObject) {
-    const Eigen::VectorXd y = white_rates(60'000, 17);
+    const Eigen::VectorXd y = allanins_test::white_rates(60'000, 17);
     const std::vector<allanins::Segment> segs = {{0, 25'000}, {25'100, 60'000}};
     const allanins::SegmentedDeviation r = allanins::deviation_segments(Statistic::oadev, y, 99.0, segs,
                                                                          DataType::increment);

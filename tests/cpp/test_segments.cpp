@@ -7,10 +7,10 @@
 
 #include <cmath>
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include "expect_throw.hpp"
+#include "white_rates.hpp"
 
 namespace {
 
@@ -18,14 +18,7 @@ using allanins::DataType;
 using allanins::Segment;
 using allanins::Statistic;
 using allanins::TauSpec;
-
-Eigen::VectorXd white(Eigen::Index n, std::uint64_t seed) {
-    std::mt19937_64 gen(seed);
-    std::normal_distribution<double> g;
-    Eigen::VectorXd y(n);
-    for (auto& v : y) v = 0.3 + g(gen);
-    return y;
-}
+using allanins_test::white_rates;
 
 // sum over the segment's overlapping Allan terms of (ybar_{j+m} - ybar_j)^2 and their count, from the
 // frequency-form definition in long double (ybar_j: the mean of m rates from j)
@@ -42,7 +35,7 @@ void allan_terms(const Eigen::VectorXd& y, Segment g, std::int64_t m, long doubl
 }
 
 TEST(Segments, CombinedDeviationIsTheDefinitionWithoutTheStraddlingTerms) {
-    const Eigen::VectorXd y = white(20'000, 3);
+    const Eigen::VectorXd y = white_rates(20'000, 3);
     // three segments of different lengths, given out of order, with gaps between them; the short one is used
     const std::vector<Segment> segs = {{12'000, 20'000}, {0, 5'000}, {5'100, 5'180}};
     const auto r = allanins::deviation_segments(Statistic::oadev, y, 10.0, segs);
@@ -68,7 +61,7 @@ TEST(Segments, CombinedDeviationIsTheDefinitionWithoutTheStraddlingTerms) {
 }
 
 TEST(Segments, DegreesOfFreedomAddAndTheLongestSegmentsTypeIsReported) {
-    const Eigen::VectorXd y = white(30'000, 5);
+    const Eigen::VectorXd y = white_rates(30'000, 5);
     const std::vector<Segment> segs = {{0, 20'000}, {20'500, 30'000}};
     const auto r = allanins::deviation_segments(Statistic::oadev, y, 1.0, segs);
     const auto a = allanins::deviation_with_confidence(Statistic::oadev, y.segment(0, 20'000), 1.0);
@@ -88,7 +81,7 @@ TEST(Segments, DegreesOfFreedomAddAndTheLongestSegmentsTypeIsReported) {
 }
 
 TEST(Segments, OneSegmentIsTheUngappedCall) {
-    const Eigen::VectorXd y = white(4'096, 8);
+    const Eigen::VectorXd y = white_rates(4'096, 8);
     for (Statistic s : {Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::tdev, Statistic::hdev,
                         Statistic::ohdev}) {
         const auto r = allanins::deviation_segments(s, y, 2.0, {{0, 4'096}}, DataType::rate, TauSpec::per_decade(5));
@@ -104,7 +97,7 @@ TEST(Segments, OneSegmentIsTheUngappedCall) {
 }
 
 TEST(Segments, InPlaceGivesTheSameResultsAndSeveralChannelsAreIndependent) {
-    const Eigen::VectorXd y = white(10'000, 11);
+    const Eigen::VectorXd y = white_rates(10'000, 11);
     const std::vector<Segment> segs = {{0, 3'000}, {3'000, 3'010}, {3'200, 10'000}};  // the 10-sample one is left out
     const auto r = allanins::deviation_segments(Statistic::oadev, y, 100.0, segs, DataType::increment);
     ASSERT_EQ(r.segments.size(), 2u);
@@ -120,7 +113,7 @@ TEST(Segments, InPlaceGivesTheSameResultsAndSeveralChannelsAreIndependent) {
     // two channels at once: each as alone
     Eigen::MatrixXd two(10'000, 2);
     two.col(0) = y;
-    two.col(1) = white(10'000, 12);
+    two.col(1) = white_rates(10'000, 12);
     const auto both = allanins::deviation_segments(Statistic::oadev, two, 100.0, segs, DataType::increment);
     const auto second = allanins::deviation_segments(Statistic::oadev, Eigen::VectorXd(two.col(1)), 100.0, segs,
                                                      DataType::increment);
@@ -131,7 +124,7 @@ TEST(Segments, InPlaceGivesTheSameResultsAndSeveralChannelsAreIndependent) {
 }
 
 TEST(Segments, BadSegmentsAreRefusedByName) {
-    const Eigen::VectorXd y = white(1'000, 1);
+    const Eigen::VectorXd y = white_rates(1'000, 1);
     auto call = [&](std::vector<Segment> s, std::int64_t min_length = 16) {
         return [&y, s, min_length] {
             allanins::deviation_segments(Statistic::oadev, y, 1.0, s, DataType::rate, TauSpec::octave(), 0.683,
