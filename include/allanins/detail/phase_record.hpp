@@ -10,9 +10,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <new>
 #include <utility>
 #include <vector>
+
+#include "allanins/errors.hpp"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -30,7 +33,13 @@ struct PhaseAllocator {
     PhaseAllocator(const PhaseAllocator<U>&) noexcept {}
 
     T* allocate(std::size_t n) {
-        if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+        if (n > static_cast<std::size_t>(-1) / sizeof(T)) {
+#if ALLANINS_HAS_EXCEPTIONS
+            throw std::bad_array_new_length();
+#else
+            std::abort();  // as operator new does without exceptions
+#endif
+        }
         const std::size_t bytes = n * sizeof(T);
         T* p = static_cast<T*>(::operator new(bytes));
 #if defined(__linux__) && defined(MADV_HUGEPAGE)

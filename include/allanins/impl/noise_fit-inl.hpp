@@ -977,12 +977,18 @@ ALLANINS_INLINE NoiseCoefficients fit_noise(const AllanResult& r, const Confiden
 #pragma omp parallel for schedule(dynamic) if (C > 1)
 #endif
     for (Eigen::Index c = 0; c < C; ++c) {
+        // (a channel's error is kept and raised after the loop: an exception must not leave an OpenMP
+        //  region; without exceptions the check inside calls the error handler and aborts, as everywhere)
+#if ALLANINS_HAS_EXCEPTIONS
         try {
+#endif
             detail::fit_channel(pts[static_cast<std::size_t>(c)], r.tau0, r.tau0 * static_cast<double>(r.n_phase - 1), opt, c,
                                 out);
+#if ALLANINS_HAS_EXCEPTIONS
         } catch (const std::exception& ex) {
             errors[static_cast<std::size_t>(c)] = ex.what();
         }
+#endif
     }
     for (const auto& e : errors) ALLANINS_CHECK(e.empty(), e);
     return out;

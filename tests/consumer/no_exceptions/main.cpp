@@ -1,6 +1,7 @@
-// Built with -fno-exceptions: 10 minutes of a GNSS-aided INS along a rhumb line with try_step and
-// try_update, the statuses of bad input, then a bad step through step(), which must reach the error
-// handler (the handler of a build without exceptions must not return: it exits).
+// Built with -fno-exceptions: the noise fit of a white record (fit.cpp, a second unit of the same headers),
+// then 10 minutes of a GNSS-aided INS along a rhumb line with try_step and try_update, the statuses of
+// bad input, then a bad step through step(), which must reach the error handler (the handler of a build
+// without exceptions must not return: it exits).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,8 @@
 #if ALLANINS_HAS_EXCEPTIONS
 #error "this consumer must be compiled with -fno-exceptions"
 #endif
+
+int fit_without_exceptions();  // fit.cpp
 
 namespace {
 void on_error(const char* message) {
@@ -25,6 +28,7 @@ void on_error(const char* message) {
 
 int main() {
     using namespace allanins;
+    if (fit_without_exceptions() != 0) return 1;
     ModelOptions<double> mo;
     mo.model = ErrorModel::local_level;
     mo.vertical = VerticalChannel::held;
