@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test, as CI does (.ci/run calls this script and nothing else):
-#  - ruff and mypy on the Python package (config in pyproject.toml);
+#  - ruff on the Python package and its tests, mypy on the package (config in pyproject.toml);
 #  - the C++ tests (ctest, the Allan ones at every instruction-set level) of the Release build (GCC), and
 #    the consumer projects (find_package, add_subdirectory, header-only, the FFTW part, the examples);
 #  - the C++ tests again, built by Clang, in two passes (every program is in one of them):
@@ -85,7 +85,8 @@ pytest_args=(-q --durations=15)
 
 # Lint and types take one core for about 20 s: they run beside the Release build (which the second core
 # alone would not finish sooner), their output shown, and their failure failing the run, when it ends.
-lint() { "$PY" -m ruff check python/allanins && "$PY" -m mypy; }
+# (ruff over the package and its tests; bench/ is not linted yet: 10 findings, none a bug)
+lint() { "$PY" -m ruff check python/allanins tests/python && "$PY" -m mypy; }
 lint_log=$(mktemp)
 section "C++ tests (Release, GCC, the portable default build), beside lint and types (ruff, mypy)"
 ( lint ) >"$lint_log" 2>&1 & lint_pid=$!

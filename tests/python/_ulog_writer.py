@@ -38,9 +38,9 @@ def write_ulog(path, topics, *, info=None, start_us=0):
         text = ";".join(f"{t}[{c}] {f}" if c > 1 else f"{t} {f}" for t, f, c in fields) + ";"
         out.append(_message(b"F", f"{name}:{text}".encode()))
         formats[name] = fields
-    for msg_id, (name, fields, data, mid) in enumerate(topics):
+    for msg_id, (name, _fields, _data, mid) in enumerate(topics):
         out.append(_message(b"A", struct.pack("<BH", mid, msg_id) + name.encode()))
-    for msg_id, (name, fields, data, mid) in enumerate(topics):
+    for msg_id, (_name, fields, data, _mid) in enumerate(topics):
         n = len(data["timestamp"])
         payload = [(f, _TYPES[t], (c,)) if c > 1 else (f, _TYPES[t]) for t, f, c in fields]
         dt = np.dtype([("size", "<u2"), ("type", "u1"), ("id", "<u2")] + payload)

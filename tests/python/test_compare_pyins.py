@@ -6,7 +6,6 @@
   accelerometer bias, which decides between the two linear models where they differ.
 
 The comparison code is bench/compare_ins.py (one source for the bench and the test)."""
-import math
 import os
 import sys
 import warnings
@@ -52,7 +51,7 @@ def test_eastbound_accel_bias_against_pyins_own_nonlinear_integration(rows):
     # 3e-5, pyins' linear model does not, so the 3.4 % is theirs.
     east = [r for r in rows if r[0] == "east" and r[1] == "accel bias"]
     ref = compare_ins.nonlinear_bias_sigma([r[2] for r in east])
-    for (_n, _s, t, ours, theirs, _q), nl in zip(east, ref):
+    for (_n, _s, t, ours, _theirs, _q), nl in zip(east, ref):
         assert abs(ours / nl - 1) < 0.03, (t, ours, nl)   # the requirement
         assert abs(ours / nl - 1) < 1e-3, (t, ours, nl)   # as measured: 3e-5 (second order in the bias)
     # and pyins' linear model is the one that drifts off in the last quarter hour (1.03 at 3540 s)

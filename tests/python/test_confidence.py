@@ -33,7 +33,7 @@ def test_stable32_phase_dat(stat):
     y = nbs1000()
     rows = STABLE32_PHASE_DAT[stat]
     r = allanins.deviation(stat, y, rate=1.0, taus=[m for m, *_ in rows])
-    for k, (m, lo, sigma, hi) in enumerate(rows):
+    for k, (_m, lo, sigma, hi) in enumerate(rows):
         assert r.dev[k] == pytest.approx(sigma, rel=1e-4)
         assert r.alpha[k] == 0
         assert r.dev_lo[k] == pytest.approx(lo, rel=6e-4)

@@ -5,7 +5,7 @@ import importlib.util
 import numpy as np
 import pytest
 
-from allanins import cli, io
+from allanins import io
 
 import test_malformed as malformed
 

@@ -55,16 +55,19 @@ def make(case, seed):
         tf = 0.02
         phi = math.exp(-TAU0 / tf)
         y = lfilter([1 - phi], [1, -phi], white)
-        gamma = lambda j: SIGMA_W ** 2 * (1 - phi) / (1 + phi) * phi ** np.abs(j)
+        def gamma(j):
+            return SIGMA_W ** 2 * (1 - phi) / (1 + phi) * phi ** np.abs(j)
         memory = 10 * tf
     elif case == "one Gauss-Markov":
         T, s = 20.0, 0.01
         y = white + _gauss_markov(rng, s, T)
-        gamma = lambda j: _white(j, SIGMA_W ** 2) + s ** 2 * math.exp(-TAU0 / T) ** np.abs(j)
+        def gamma(j):
+            return _white(j, SIGMA_W ** 2) + s ** 2 * math.exp(-TAU0 / T) ** np.abs(j)
     elif case == "two Gauss-Markov":
         pars = [(0.5, 0.05), (50.0, 0.01)]
         y = white + sum(_gauss_markov(rng, s, T) for T, s in pars)
-        gamma = lambda j: _white(j, SIGMA_W ** 2) + sum(s ** 2 * math.exp(-TAU0 / T) ** np.abs(j) for T, s in pars)
+        def gamma(j):
+            return _white(j, SIGMA_W ** 2) + sum(s ** 2 * math.exp(-TAU0 / T) ** np.abs(j) for T, s in pars)
     elif case == "quantized":
         # an output quantized to steps of one standard deviation of its white noise (the ADIS16405's
         # accelerometers): by Widrow's theorem the error is white, uniform, of variance lsb^2 / 12, to
@@ -72,13 +75,15 @@ def make(case, seed):
         lsb = SIGMA_W
         y = lsb * np.round((white + walk) / lsb)
         walk = 0.0
-        gamma = lambda j: _white(j, SIGMA_W ** 2 + lsb ** 2 / 12)
+        def gamma(j):
+            return _white(j, SIGMA_W ** 2 + lsb ** 2 / 12)
         n_true = math.sqrt(SIGMA_W ** 2 + lsb ** 2 / 12) * math.sqrt(TAU0)
     elif case == "sinusoid":
         A, f = 0.05, 0.5
         w = 2 * math.pi * f * TAU0
         y = white + A * np.sin(w * np.arange(N_SAMPLES) + 0.3)
-        gamma = lambda j: _white(j, SIGMA_W ** 2) + A ** 2 / 2 * np.cos(w * np.asarray(j))
+        def gamma(j):
+            return _white(j, SIGMA_W ** 2) + A ** 2 / 2 * np.cos(w * np.asarray(j))
     else:
         raise AssertionError(case)
     return np.ascontiguousarray(y + walk), gamma, n_true, memory

@@ -57,9 +57,9 @@ def test_the_same_imu_gives_the_same_early_errors_in_both_models():
         xa, xl = pa.at([t]), pl.at([t])
         rel = W_IE * t + ws2 * t * t / 2
         for block in ("dV", "dS", "dalpha"):
-            a, l = ned(getattr(xa, block)[0]), getattr(xl, block)[0]
+            a, ll = ned(getattr(xa, block)[0]), getattr(xl, block)[0]
             assert np.linalg.norm(a) > 0
-            assert np.linalg.norm(a - l) < rel * np.linalg.norm(a), (t, block, a, l)
+            assert np.linalg.norm(a - ll) < rel * np.linalg.norm(a), (t, block, a, ll)
 
 
 @pytest.mark.parametrize("model", ["article", "local_level"])

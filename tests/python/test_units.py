@@ -2,7 +2,6 @@
 compiled core and equal their definitions, and no other source file types a conversion of its own."""
 from __future__ import annotations
 
-import io
 import math
 import re
 import tokenize
