@@ -83,31 +83,47 @@ fi
 pytest_args=(-q --durations=15)
 [ $slow -eq 1 ] || pytest_args+=(-m "not slow")
 
+# The checks that use one core run beside other work: `beside F` starts the function F in the background,
+# its output kept; `collect F` waits for it, shows that output under F's name and fails when F failed.
+# side_by_side A B runs A and B at once, shows both after both end, and fails when either failed.
+declare -A beside_pid beside_log
+beside() {
+    if [ -n "${beside_pid[$1]:-}" ]; then echo "scripts/test.sh: $1 is already running beside" >&2; return 2; fi
+    beside_log[$1]=$(mktemp)
+    ( "$1" ) >"${beside_log[$1]}" 2>&1 & beside_pid[$1]=$!
+}
+collect() {
+    local rc=0
+    wait "${beside_pid[$1]}" || rc=$?
+    echo "-- $1 (exit $rc)"; cat "${beside_log[$1]}"; rm -f "${beside_log[$1]}"
+    unset "beside_pid[$1]" "beside_log[$1]"
+    return $rc
+}
+side_by_side() {
+    local rc=0
+    beside "$1"; beside "$2"
+    collect "$1" || rc=1
+    collect "$2" || rc=1
+    return $rc
+}
+
 # Lint and types take one core for about 20 s: they run beside the Release build (which the second core
-# alone would not finish sooner), their output shown, and their failure failing the run, when it ends.
+# alone would not finish sooner), and are collected when its tests end.
 # (ruff over the package and its tests; bench/ is not linted yet: 10 findings, none a bug)
-lint() { "$PY" -m ruff check python/allanins tests/python && "$PY" -m mypy; }
-lint_log=$(mktemp)
+lint_and_types() { "$PY" -m ruff check python/allanins tests/python && "$PY" -m mypy; }
 section "C++ tests (Release, GCC, the portable default build), beside lint and types (ruff, mypy)"
-( lint ) >"$lint_log" 2>&1 & lint_pid=$!
+beside lint_and_types
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DALLANINS_BUILD_TESTS=ON \
       -DALLANINS_BUILD_BENCH=ON -DALLANINS_NATIVE=OFF -DALLANINS_WERROR=ON >/dev/null
 cmake --build build/release -j"$JOBS"
 # one job more than cores: the consumer tests spend part of their time configuring (CMake), not compiling
 ctest --test-dir build/release -j$((JOBS + 1)) --output-on-failure
-lint_rc=0
-wait "$lint_pid" || lint_rc=$?
-echo "-- lint and types: ruff, mypy (exit $lint_rc)"; cat "$lint_log"; rm -f "$lint_log"
-[ $lint_rc -eq 0 ]
+collect lint_and_types
 
-# The second compiler over the rest of the C++ tests, the error model's programs (and the noise fit on
-# synthesized records): Clang compiles them at -O0 and links them against the core GCC has just built
-# (build/release's liballanins.a, the same flags), and parses and instantiates the core's units itself
-# (-fsyntax-only: its errors and warnings, -Werror, without its code; of the error model the double
-# units, whose templates the float ones instantiate again; the statistics' units are their -inl headers,
-# which the sanitized headers-only pass compiles). Compiling the core's
-# error model with Clang too would cost about 250 CPU s more, a cold CI past 12 minutes; --slow does it,
-# under the sanitizers, below. Every test program is in one of the two Clang lists (checked here).
+# The second compiler over the rest of the C++ tests (the header says what each Clang pass builds, and
+# why the core's error model is not compiled by Clang outside --slow; src/CMakeLists.txt which of the
+# core's units Clang checks with -fsyntax-only). Every test program is in one of the two Clang lists
+# (checked here).
 sanitized_programs='allan|confidence|noise_fit|psd|segments|simd|synth|total|units'
 clang_programs='aided|conventions|error_dynamics|error_model|local_level|propagator|rk4|sensor_bridge|synth_fit|trajectory'
 for src in tests/cpp/test_*.cpp; do
@@ -171,20 +187,6 @@ if [ -n "$callers_tunables" ]; then export GLIBC_TUNABLES="$callers_tunables"; e
 xdist=()
 "$PY" -c "import xdist" 2>/dev/null && [ "$JOBS" -gt 1 ] && xdist=(-n "$JOBS")
 "$PY" -m pytest "${pytest_args[@]}" "${xdist[@]}"
-# The checks that run on one core each go two at a time, side by side: side_by_side A B runs the
-# functions A and B at once and shows their output after both end, each under its name (either failing
-# fails the run).
-side_by_side() {
-    local log_a log_b rc_a=0 rc_b=0 pid_a
-    log_a=$(mktemp) log_b=$(mktemp)
-    ( "$1" ) >"$log_a" 2>&1 & pid_a=$!
-    ( "$2" ) >"$log_b" 2>&1 || rc_b=$?
-    wait "$pid_a" || rc_a=$?
-    echo "-- $1 (exit $rc_a)"; cat "$log_a"
-    echo "-- $2 (exit $rc_b)"; cat "$log_b"
-    rm -f "$log_a" "$log_b"
-    [ $rc_a -eq 0 ] && [ $rc_b -eq 0 ]
-}
 allan_tests() {
     ALLANINS_ISA=$1 "$PY" -m pytest -p no:cacheprovider "${pytest_args[@]}" tests/python/test_allan.py \
         tests/python/test_confidence.py tests/python/test_simd.py tests/python/test_properties.py

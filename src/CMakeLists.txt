@@ -22,9 +22,12 @@ elseif(ALLANINS_PREBUILT_CORE)
     target_link_libraries(allanins INTERFACE Eigen3::Eigen ${ALLANINS_PREBUILT_CORE_LIBS})
     target_compile_features(allanins INTERFACE cxx_std_17)
     # (of the error model the double units: the float ones instantiate the same templates again; and not
-    # the statistics' units, allan, confidence, total, segments, noise_fit: each only includes its -inl
-    # header, which scripts/test.sh's headers-only pass under the sanitizers has Clang compile in full)
-    set(_allanins_syntax_sources abi.cpp sensor_errors_from_fit.cpp propagation_double.cpp error_model_double.cpp)
+    # the statistics' units, allan, confidence, total, segments, noise_fit: each is its -inl header and the
+    # explicit instances of its templates, which scripts/test.sh's headers-only pass under the sanitizers
+    # has Clang compile in full, as its tests use them)
+    set(_allanins_syntax_sources ${_allanins_core_sources})
+    list(REMOVE_ITEM _allanins_syntax_sources propagation_float.cpp error_model_float.cpp allan.cpp confidence.cpp
+         total.cpp segments.cpp noise_fit.cpp)
     add_library(allanins_core_syntax OBJECT ${_allanins_syntax_sources})
     target_include_directories(allanins_core_syntax PRIVATE ${PROJECT_SOURCE_DIR}/include)
     target_link_libraries(allanins_core_syntax PRIVATE Eigen3::Eigen allanins_build_flags)

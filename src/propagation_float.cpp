@@ -5,8 +5,7 @@
 #include "allanins/error_model.hpp"
 
 namespace allanins {
-template ErrorStateSpace<float, 9> article_dynamics<float>(const TrajectorySample<float>&, const Eigen::Matrix<float, 3, 1>&);
-template ErrorStateSpace<float, 10> local_level_dynamics<float>(const NavigationSample<float>&, const ModelOptions<float>&);
+ALLANINS_DYNAMICS_INSTANCES(template, float)
 namespace detail {
 ALLANINS_PROPAGATION_INSTANCES(template, float)
 ALLANINS_INCREMENTS_INSTANCES(template, float)

@@ -241,16 +241,13 @@ ErrorStateSpace<Scalar, 10> local_level_dynamics(const NavigationSample<Scalar>&
     return ss;
 }
 
+/// The instances compiled into liballanins (src/propagation_double.cpp, src/propagation_float.cpp).
+#define ALLANINS_DYNAMICS_INSTANCES(X, S)                                                                 \
+    X ErrorStateSpace<S, 9> article_dynamics<S>(const TrajectorySample<S>&, const Eigen::Matrix<S, 3, 1>&); \
+    X ErrorStateSpace<S, 10> local_level_dynamics<S>(const NavigationSample<S>&, const ModelOptions<S>&);
 #if !defined(ALLANINS_HEADER_ONLY)
-// compiled once, in liballanins (src/propagation_double.cpp, src/propagation_float.cpp)
-extern template ErrorStateSpace<double, 9> article_dynamics<double>(const TrajectorySample<double>&,
-                                                                    const Eigen::Matrix<double, 3, 1>&);
-extern template ErrorStateSpace<float, 9> article_dynamics<float>(const TrajectorySample<float>&,
-                                                                  const Eigen::Matrix<float, 3, 1>&);
-extern template ErrorStateSpace<double, 10> local_level_dynamics<double>(const NavigationSample<double>&,
-                                                                         const ModelOptions<double>&);
-extern template ErrorStateSpace<float, 10> local_level_dynamics<float>(const NavigationSample<float>&,
-                                                                       const ModelOptions<float>&);
+ALLANINS_DYNAMICS_INSTANCES(extern template, double)
+ALLANINS_DYNAMICS_INSTANCES(extern template, float)
 #endif
 
 /// @brief Names of the axes of the nine reported states for a model: ("north", "east", "down") for

@@ -110,7 +110,6 @@ void ins_increments(const Trajectory<Scalar>& traj, const PropagationOptions<Sca
     }
 }
 
-
 #define ALLANINS_INCREMENTS_INSTANCES(X, S)                                                                    \
     X void ins_increments<S, ins_observer_ref<S>>(const Trajectory<S>&, const PropagationOptions<S>&,          \
                              const Eigen::Ref<const Eigen::Matrix<S, Eigen::Dynamic, 3, Eigen::RowMajor>>&,    \

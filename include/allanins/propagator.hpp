@@ -421,7 +421,6 @@ Matrix9<Scalar_> ErrorPropagator<Scalar_>::covariance() const {
 template <typename Scalar_>
 typename ErrorPropagator<Scalar_>::Discretization ErrorPropagator<Scalar_>::discretization(Scalar dt,
     const NavStateSpace& ss) const {
-
     detail::propagator_workspace<Scalar> w(n_nav_, n_ - n_nav_, max_noise_columns);
     Scalar tau = 0;
     const StepStatus st = discretize_into(w, dt, ss, time(), tau);
@@ -443,7 +442,6 @@ typename ErrorPropagator<Scalar_>::Discretization ErrorPropagator<Scalar_>::disc
 
 template <typename Scalar_>
 StepStatus ErrorPropagator<Scalar_>::advance(Scalar dt, const NavStateSpace& ss) noexcept {
-
     Scalar tau = 0;
     const StepStatus st = discretize_into(w_, dt, ss, time(), tau);
     if (st != StepStatus::ok) {
@@ -490,7 +488,6 @@ StepStatus ErrorPropagator<Scalar_>::advance(Scalar dt, const NavStateSpace& ss)
 template <typename Scalar_>
 StepStatus ErrorPropagator<Scalar_>::discretize_into(detail::propagator_workspace<Scalar>& w, Scalar h,
     const NavStateSpace& ss, Scalar t0, Scalar& tau_out) const noexcept {
-
     if (!(std::isfinite(h) && h > Scalar(0))) return StepStatus::invalid_dt;
     using NavM = detail::nav_matrix<Scalar>;
     using NavV = detail::nav_vector<Scalar>;

@@ -67,10 +67,10 @@ def test_b_is_still_resolved_where_k_is_absent():
     resolved = 0
     for fit in fits(0.0, range(1, 5)):
         for c in range(3):
-            tau = fit.quality[c].floor_tau
-            b_floor = math.sqrt(N ** 2 / tau + (FLOOR * B) ** 2) / FLOOR
             if fit.resolved.B[c]:
                 resolved += 1
+                tau = fit.quality[c].floor_tau
+                b_floor = math.sqrt(N ** 2 / tau + (FLOOR * B) ** 2) / FLOOR
                 assert abs(fit.B[c] - b_floor) <= 3.0 * fit.sigma.B[c], (fit.B[c] / b_floor, fit.sigma.B[c] / fit.B[c])
             else:
                 assert B <= fit.B[c] + 1.645 * fit.sigma.B[c]

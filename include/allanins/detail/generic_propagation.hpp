@@ -197,14 +197,16 @@ void ins_van_loan_stiff(const MX& A, const MX& Q, typename MX::Scalar h, MX& Phi
     }
 }
 
-#if !defined(ALLANINS_HEADER_ONLY)
 // The exponential and the Van Loan pairs always run in double (every caller casts to MatrixXd first):
 // compiled once, in liballanins (src/propagation_double.cpp), for the float propagation and the tests too.
-extern template Eigen::MatrixXd ins_expm<Eigen::MatrixXd>(const Eigen::MatrixXd&);
-extern template void ins_van_loan<Eigen::MatrixXd>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, double,
-                                                   Eigen::MatrixXd&, Eigen::MatrixXd&);
-extern template void ins_van_loan_stiff<Eigen::MatrixXd>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, double,
-                                                         Eigen::MatrixXd&, Eigen::MatrixXd&);
+#define ALLANINS_VAN_LOAN_INSTANCES(X)                                                                     \
+    X Eigen::MatrixXd ins_expm<Eigen::MatrixXd>(const Eigen::MatrixXd&);                                 \
+    X void ins_van_loan<Eigen::MatrixXd>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, double, Eigen::MatrixXd&, \
+                                         Eigen::MatrixXd&);                                               \
+    X void ins_van_loan_stiff<Eigen::MatrixXd>(const Eigen::MatrixXd&, const Eigen::MatrixXd&, double,     \
+                                               Eigen::MatrixXd&, Eigen::MatrixXd&);
+#if !defined(ALLANINS_HEADER_ONLY)
+ALLANINS_VAN_LOAN_INSTANCES(extern template)
 #endif
 
 /// The covariance of the first-order Gauss-Markov biases gm (b' = -b / T + w, from their stationary

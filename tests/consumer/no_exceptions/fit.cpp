@@ -1,9 +1,9 @@
 // The noise fit, as headers only without exceptions: white rate noise of a known density, fitted.
 #include <cmath>
 #include <cstdio>
-#include <random>
 
 #include "allanins/noise_fit.hpp"
+#include "../../cpp/white_rates.hpp"
 
 #if ALLANINS_HAS_EXCEPTIONS
 #error "this consumer must be compiled with -fno-exceptions"
@@ -13,10 +13,7 @@
 // (N = sigma / sqrt(rate) = 1e-3 rad/sqrt(s)), is within 5 % of the truth (its own sd is about 1 %)
 int fit_without_exceptions() {
     const double rate = 100.0, sigma = 0.01;
-    std::mt19937_64 gen(7);
-    std::normal_distribution<double> g(0.0, sigma);
-    Eigen::VectorXd y(100'000);
-    for (auto& v : y) v = g(gen);
+    const Eigen::VectorXd y = sigma * allanins_test::white_rates(100'000, 7, 0.0);
     const auto r = allanins::deviation_with_confidence(allanins::Statistic::oadev, y, rate);
     const allanins::NoiseCoefficients f = allanins::fit_noise(r);
     const double n = f.value(0, 1), truth = sigma / std::sqrt(rate);
